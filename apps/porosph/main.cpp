@@ -1,0 +1,79 @@
+// porosph command line: run, check.
+//
+// Exit codes (docs/reliability.md): 0 success, 1 unexpected error, 2 bad input, 3 I/O error,
+// 4 the simulation went unstable, 130 interrupted by a signal (state written).
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <exception>
+
+#include "porosph/app/runner.hpp"
+#include "porosph/app/simulation.hpp"
+#include "porosph/core/error.hpp"
+#include "porosph/core/version.hpp"
+#include "porosph/io/case_loader.hpp"
+
+namespace {
+
+int check_case(const std::string& file) {
+  const porosph::CaseSpec spec = porosph::load_case(file);
+  const porosph::ParticleStore ps = porosph::particles_from_case(spec);
+  fmt::print("{}: valid case '{}'\n  fluid particles: {}\n  wall particles:  {}\n  dx = {} m, "
+             "h = {} m, end time {} s\n",
+             file, spec.name, ps.count(porosph::ParticleKind::fluid),
+             ps.count(porosph::ParticleKind::wall), spec.numerics.dx,
+             spec.numerics.dx * spec.numerics.h_over_dx, spec.time.end);
+  return 0;
+}
+
+int run(const std::string& file, const porosph::RunOptions& opt) {
+  const porosph::CaseSpec spec = porosph::load_case(file);
+  const porosph::RunResult r = porosph::run_case(spec, opt);
+  fmt::print(stderr, "{}: {} steps to t = {:.6g} s in {:.1f} s; output in {}\n", spec.name,
+             r.steps, r.end_time, r.wall_seconds, r.out_dir.string());
+  return r.interrupted ? 130 : 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"porosph: incompressible SPH for flow around and through porous structures"};
+  app.set_version_flag("--version", std::string("porosph ") + porosph::kVersion);
+  app.require_subcommand(1);
+
+  std::string case_file;
+  porosph::RunOptions opt;
+  double end_time = -1;
+  auto* run_cmd = app.add_subcommand("run", "run a case");
+  run_cmd->add_option("case", case_file, "case file (YAML)")->required();
+  run_cmd->add_option("--out", opt.out_dir, "output directory (default: the case's output.directory)");
+  run_cmd->add_option("--threads", opt.threads, "OpenMP threads (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+  run_cmd->add_option("--end-time", end_time, "simulated end time [s], overrides time.end")
+      ->check(CLI::PositiveNumber);
+  run_cmd->add_flag("--overwrite", opt.overwrite, "replace an existing porosph output directory");
+  run_cmd->add_flag("--quiet", opt.quiet, "no progress display");
+
+  auto* check_cmd = app.add_subcommand("check", "validate a case and print its particle counts");
+  check_cmd->add_option("case", case_file, "case file (YAML)")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (end_time > 0) opt.end_time = end_time;
+
+  try {
+    if (*check_cmd) return check_case(case_file);
+    return run(case_file, opt);
+  } catch (const porosph::Error& e) {
+    fmt::print(stderr, "porosph: error: {}\n", e.what());
+    return e.exit_code();
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "porosph: unexpected error: {}\n", e.what());
+    return 1;
+  }
+}

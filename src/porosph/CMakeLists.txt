@@ -1,0 +1,18 @@
+# Module libraries, in dependency order. A module may only use the ones listed in its DEPS.
+porosph_module(core SOURCES core/log.cpp DEPS fmt::fmt)
+porosph_module(particles SOURCES particles/particle_store.cpp DEPS porosph_core)
+porosph_module(kernels SOURCES kernels/kernel.cpp DEPS porosph_core)
+porosph_module(neighbors SOURCES neighbors/cell_list.cpp DEPS porosph_particles OpenMP::OpenMP_CXX)
+porosph_module(operators SOURCES operators/sph_operators.cpp
+               DEPS porosph_neighbors porosph_kernels)
+porosph_module(physics SOURCES physics/viscosity.cpp physics/shifting.cpp physics/porous.cpp
+               DEPS porosph_operators)
+porosph_module(boundary SOURCES boundary/free_surface.cpp boundary/walls.cpp
+               DEPS porosph_operators)
+porosph_module(solver SOURCES solver/ppe.cpp solver/time_step.cpp solver/projection.cpp
+               DEPS porosph_physics porosph_boundary Eigen3::Eigen)
+porosph_module(io SOURCES io/case_loader.cpp io/case_keys.cpp io/vtk_writer.cpp io/csv_writer.cpp
+                          io/atomic_file.cpp
+               DEPS porosph_particles yaml-cpp)
+porosph_module(app SOURCES app/geometry.cpp app/simulation.cpp app/runner.cpp
+               DEPS porosph_solver porosph_io)

@@ -1,0 +1,16 @@
+#pragma once
+// Scheme choices shared by the case description (io/) and the numerics (solver/). Plain enums:
+// each is turned into a type or a branch outside the hot loops.
+
+namespace porosph {
+
+enum class KernelKind { cubic_spline, wendland_c2 };
+/// Pressure gradient in the corrector: symmetric (Shao & Lo 2003, the paper's eq. 3, momentum
+/// conserving) or difference (zero-order consistent, Lind et al. 2012).
+enum class PressureGradientKind { symmetric, difference };
+/// PPE source: density invariant (Shao & Lo 2003, the paper's eq. 16), velocity divergence
+/// (Cummins & Rudman 1999), or a weighted mix of both (after Khayyer et al. 2008).
+enum class PpeSourceKind { density, divergence, mixed };
+enum class PpeSolverKind { cg_jacobi, bicgstab_jacobi };
+
+}  // namespace porosph

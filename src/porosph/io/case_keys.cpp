@@ -1,0 +1,201 @@
+#include "porosph/io/case_keys.hpp"
+
+#include <cctype>
+
+namespace porosph {
+
+namespace {
+
+// Shared entries of a shape (box or polygon) under `base`, e.g. "fluid[]".
+void add_shape_keys(std::vector<CaseKeyDoc>& k, const std::string& base, const std::string& what) {
+  k.push_back({base + ".box", "map", "-", "-",
+               "Axis-aligned rectangle " + what + "; give either box or polygon.", ""});
+  k.push_back(
+      {base + ".box.min", "[real, real]", "m", "required", "Lower-left corner of the box.", ""});
+  k.push_back({base + ".box.max", "[real, real]", "m", "required", "Upper-right corner of the box.",
+               "> box.min on each axis"});
+  k.push_back({base + ".polygon", "list of [real, real]", "m", "-",
+               "Simple polygon " + what + ", vertices in order, closed implicitly.",
+               ">= 3 vertices, non-zero area"});
+}
+
+std::vector<CaseKeyDoc> top_keys() {
+  return {
+      {"name", "string", "-", "case", "Case name, used in log messages and output file names.",
+       "non-empty"},
+      {"domain", "map", "-", "required",
+       "Bounding box of every particle (the period along a "
+       "periodic axis).",
+       ""},
+      {"domain.min", "[real, real]", "m", "required", "Lower-left corner of the domain.", ""},
+      {"domain.max", "[real, real]", "m", "required", "Upper-right corner of the domain.",
+       "> domain.min on each axis"},
+      {"domain.periodic", "[bool, bool]", "-", "[false, false]",
+       "Whether the x and y axes are periodic with period max - min.", ""},
+      {"physics", "map", "-", "-", "Physical constants of the fluid and body force.", ""},
+      {"physics.gravity", "[real, real]", "m/s^2", "[0, -9.81]", "Body acceleration.", ""},
+      {"physics.slope", "real", "-", "0",
+       "Channel slope S; gravity is rotated by atan(S) toward +x.", ""},
+      {"physics.density", "real", "kg/m^3", "1000", "Reference density rho0 of the fluid.", "> 0"},
+      {"physics.viscosity", "real", "m^2/s", "1e-06", "Kinematic viscosity nu.", ">= 0"},
+  };
+}
+
+std::vector<CaseKeyDoc> numerics_keys() {
+  return {
+      {"numerics", "map", "-", "required", "Discretisation and solver settings.", ""},
+      {"numerics.dx", "real", "m", "required", "Initial particle spacing.", "> 0"},
+      {"numerics.h_over_dx", "real", "-", "1.3", "Smoothing length h as a multiple of dx.",
+       "[1, 2.5]"},
+      {"numerics.kernel", "choice", "-", "cubic_spline", "Smoothing kernel.",
+       "cubic_spline, wendland_c2"},
+      {"numerics.cfl", "real", "-", "0.2", "Courant number C in dt <= C h / u_max.", "(0, 1]"},
+      {"numerics.dt_max", "real", "s", "0.001", "Upper bound of the time step.", "> 0"},
+      {"numerics.dt_min", "real", "s", "1e-09",
+       "A step below this stops the run as unstable; must be less than numerics.dt_max.", "> 0"},
+      {"numerics.free_surface_threshold", "real", "-", "0.9",
+       "A particle is on the free surface where rho* < threshold * n * rho0.", "(0, 1)"},
+      {"numerics.wall_layers", "integer", "-", "3",
+       "Layers of dummy wall particles in a tank wall.", "[1, 10]"},
+      {"numerics.pressure_gradient", "choice", "-", "symmetric",
+       "Discrete pressure gradient in the momentum equation.", "symmetric, difference"},
+      {"numerics.ppe", "map", "-", "-", "Pressure Poisson equation.", ""},
+      {"numerics.ppe.source", "choice", "-", "density",
+       "Source term: density invariance, velocity divergence, or a weighted mix of both.",
+       "density, divergence, mixed"},
+      {"numerics.ppe.mixed_weight", "real", "-", "0.5",
+       "Weight of the density-invariant part when source is mixed (ignored otherwise).", "[0, 1]"},
+      {"numerics.ppe.solver", "choice", "-", "cg_jacobi", "Linear solver and preconditioner.",
+       "cg_jacobi, bicgstab_jacobi"},
+      {"numerics.ppe.tolerance", "real", "-", "1e-06",
+       "Relative residual |b - Ax| / |b| at which the solve stops.", "(0, 1)"},
+      {"numerics.ppe.max_iterations", "integer", "-", "2000",
+       "Iteration limit of the linear solver.", ">= 1"},
+      {"numerics.shifting", "map", "-", "-", "Fickian particle shifting (Lind et al. 2012).", ""},
+      {"numerics.shifting.enabled", "bool", "-", "false", "Whether particles are shifted.", ""},
+      {"numerics.shifting.coefficient", "real", "-", "2",
+       "A in the shifting diffusivity D = A h |u|_max dt (ignored when disabled).", ">= 0"},
+  };
+}
+
+void add_fluid_keys(std::vector<CaseKeyDoc>& k) {
+  k.push_back({"fluid", "list of maps", "-", "required",
+               "Regions filled with fluid particles on the dx lattice.", "at least one item"});
+  add_shape_keys(k, "fluid[]", "filled with fluid");
+  k.push_back({"fluid[].initial_velocity", "map", "-", "{type: uniform, value: [0, 0]}",
+               "Initial velocity field of the region.", ""});
+  k.push_back({"fluid[].initial_velocity.type", "choice", "-", "uniform",
+               "Kind of initial velocity field.", "uniform, taylor_green"});
+  k.push_back({"fluid[].initial_velocity.value", "[real, real]", "m/s", "[0, 0]",
+               "Velocity of a uniform field (type uniform only).", ""});
+  k.push_back({"fluid[].initial_velocity.amplitude", "real", "m/s", "1",
+               "U in u = -U cos(2 pi x/L) sin(2 pi y/L) (type taylor_green only).", ""});
+  k.push_back({"fluid[].initial_velocity.wavelength", "real", "m", "1",
+               "L of the Taylor-Green field (type taylor_green only).", "> 0"});
+}
+
+void add_wall_keys(std::vector<CaseKeyDoc>& k) {
+  k.push_back({"walls", "list of maps", "-", "[]",
+               "Wall particles: tanks, or solid regions filled with wall particles.", ""});
+  k.push_back({"walls[].tank", "map", "-", "-",
+               "A rectangular tank whose walls (numerics.wall_layers thick) are laid outside the "
+               "rectangle; give one of tank, box, polygon.",
+               ""});
+  k.push_back({"walls[].tank.min", "[real, real]", "m", "required",
+               "Lower-left corner of the inner (wet) rectangle.", ""});
+  k.push_back({"walls[].tank.max", "[real, real]", "m", "required",
+               "Upper-right corner of the inner (wet) rectangle.", "> tank.min on each axis"});
+  k.push_back({"walls[].tank.sides", "list of strings", "-", "[left, right, bottom]",
+               "Sides of the rectangle that get a wall.",
+               "non-empty, each once, of left, right, bottom, top"});
+  add_shape_keys(k, "walls[]", "filled with wall particles");
+}
+
+void add_porous_keys(std::vector<CaseKeyDoc>& k) {
+  k.push_back({"porous", "list of maps", "-", "[]",
+               "Porous zones; overlapping zones must have identical parameters.", ""});
+  add_shape_keys(k, "porous[]", "of the zone");
+  k.push_back({"porous[].porosity", "real", "-", "1", "Porosity n of the zone.", "(0, 1]"});
+  k.push_back({"porous[].closure", "choice", "-", "wu2020",
+               "How the Darcy-Forchheimer coefficients are obtained.", "wu2020, direct, engelund"});
+  k.push_back({"porous[].d50", "real", "m", "required by wu2020, engelund",
+               "Median stone size (closures wu2020 and engelund only).", "> 0"});
+  k.push_back({"porous[].kp", "real", "m^2", "required by direct",
+               "Permeability Kp (closure direct only).", "> 0"});
+  k.push_back({"porous[].cf", "real", "-", "required by direct",
+               "Forchheimer coefficient Cf (closure direct only).", ">= 0"});
+  k.push_back({"porous[].alpha", "real", "-", "1000",
+               "Engelund linear coefficient alpha (closure engelund only).", ">= 0"});
+  k.push_back({"porous[].beta", "real", "-", "1.1",
+               "Engelund quadratic coefficient beta (closure engelund only).", ">= 0"});
+}
+
+std::vector<CaseKeyDoc> output_time_keys() {
+  return {
+      {"output", "map", "-", "-", "What is written and where.", ""},
+      {"output.directory", "string", "-", "output",
+       "Output folder; a relative path resolves against the working directory.", "non-empty"},
+      {"output.interval", "real", "s", "0.1", "Simulated time between particle snapshots.", "> 0"},
+      {"output.vtk", "bool", "-", "true", "Whether .vtp/.pvd particle snapshots are written.", ""},
+      {"time", "map", "-", "required", "Simulated time span.", ""},
+      {"time.end", "real", "s", "required", "Simulated end time.", "> 0"},
+  };
+}
+
+std::vector<CaseKeyDoc> build_registry() {
+  std::vector<CaseKeyDoc> k = top_keys();
+  for (auto& d : numerics_keys()) k.push_back(std::move(d));
+  add_fluid_keys(k);
+  add_wall_keys(k);
+  add_porous_keys(k);
+  for (auto& d : output_time_keys()) k.push_back(std::move(d));
+  return k;
+}
+
+std::string parent_of(const std::string& path) {
+  const auto dot = path.rfind('.');
+  return dot == std::string::npos ? std::string{} : path.substr(0, dot);
+}
+
+}  // namespace
+
+const std::vector<CaseKeyDoc>& case_key_docs() {
+  static const std::vector<CaseKeyDoc> registry = build_registry();
+  return registry;
+}
+
+const CaseKeyDoc* find_case_key(const std::string& path) {
+  for (const auto& d : case_key_docs()) {
+    if (d.path == path) return &d;
+  }
+  return nullptr;
+}
+
+std::vector<std::string> case_key_children(const std::string& parent) {
+  std::vector<std::string> names;
+  for (const auto& d : case_key_docs()) {
+    if (parent_of(d.path) != parent) continue;
+    names.push_back(parent.empty() ? d.path : d.path.substr(parent.size() + 1));
+  }
+  return names;
+}
+
+std::string normalize_key_path(const std::string& path) {
+  std::string out;
+  out.reserve(path.size());
+  bool in_index = false;
+  for (const char c : path) {
+    if (c == '[') {
+      in_index = true;
+      out += '[';
+    } else if (c == ']') {
+      in_index = false;
+      out += ']';
+    } else if (!in_index || !std::isdigit(static_cast<unsigned char>(c))) {
+      out += c;
+    }
+  }
+  return out;
+}
+
+}  // namespace porosph

@@ -1,0 +1,899 @@
+#include "porosph/io/case_loader.hpp"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <sstream>
+
+#include "porosph/core/error.hpp"
+#include "porosph/io/case_keys.hpp"
+
+namespace porosph {
+
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Messages
+// ---------------------------------------------------------------------------------------------
+
+/// What the messages of one load name as the file.
+struct Ctx {
+  std::string file;
+};
+
+[[noreturn]] void fail_at(const Ctx& ctx, int line, const std::string& path,
+                          const std::string& msg) {
+  std::string where = line > 0 ? fmt::format("{}:{}", ctx.file, line) : ctx.file;
+  if (path.empty()) throw InputError(fmt::format("{}: {}", where, msg));
+  throw InputError(fmt::format("{}: {}: {}", where, path, msg));
+}
+
+int line_of(const YAML::Node& node) { return node.Mark().line + 1; }
+
+std::string num(Real v) { return fmt::format("{}", v); }
+
+std::string vec_text(const Vec2& v) { return fmt::format("[{}, {}]", v[0], v[1]); }
+
+std::string describe(const YAML::Node& node) {
+  switch (node.Type()) {
+    case YAML::NodeType::Null:
+      return "nothing (null)";
+    case YAML::NodeType::Sequence:
+      return fmt::format("a list of {} item{}", node.size(), node.size() == 1 ? "" : "s");
+    case YAML::NodeType::Map:
+      return "a map";
+    case YAML::NodeType::Scalar:
+      return fmt::format("'{}'", node.Scalar());
+    default:
+      return "an undefined value";
+  }
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+/// "; did you mean 'x'?" for the closest of `known` within edit distance 2, else "".
+std::string suggestion(const std::string& word, const std::vector<std::string>& known) {
+  std::size_t best = 3;
+  std::string pick;
+  for (const auto& k : known) {
+    const std::size_t d = edit_distance(word, k);
+    if (d < best) {
+      best = d;
+      pick = k;
+    }
+  }
+  return pick.empty() ? std::string{} : fmt::format("; did you mean '{}'?", pick);
+}
+
+std::string join(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& s : items) out += (out.empty() ? "" : ", ") + s;
+  return out;
+}
+
+std::string join_path(const std::string& parent, const std::string& key) {
+  return parent.empty() ? key : parent + "." + key;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Ranges, as declared in the registry
+// ---------------------------------------------------------------------------------------------
+
+/// A parsed CaseKeyDoc::range for a numeric key.
+struct Bound {
+  Real lo = -std::numeric_limits<Real>::infinity();
+  Real hi = std::numeric_limits<Real>::infinity();
+  bool lo_open = true;
+  bool hi_open = true;
+};
+
+Real parse_number(const std::string& text, const std::string& range) {
+  std::size_t used = 0;
+  const std::string t = text.substr(text.find_first_not_of(' '));
+  const Real v = std::stod(t, &used);
+  if (used != t.size()) throw std::logic_error("case key registry: bad range '" + range + "'");
+  return v;
+}
+
+Bound parse_bound(const std::string& range) {
+  Bound b;
+  if (range.empty()) return b;
+  if (range.front() == '(' || range.front() == '[') {
+    const auto comma = range.find(',');
+    b.lo_open = range.front() == '(';
+    b.hi_open = range.back() == ')';
+    b.lo = parse_number(range.substr(1, comma - 1), range);
+    b.hi = parse_number(range.substr(comma + 1, range.size() - comma - 2), range);
+  } else if (range.rfind(">=", 0) == 0 || range.rfind("<=", 0) == 0) {
+    (range[0] == '>' ? b.lo : b.hi) = parse_number(range.substr(2), range);
+    (range[0] == '>' ? b.lo_open : b.hi_open) = false;
+  } else if (range[0] == '>' || range[0] == '<') {
+    (range[0] == '>' ? b.lo : b.hi) = parse_number(range.substr(1), range);
+  } else {
+    throw std::logic_error("case key registry: bad range '" + range + "'");
+  }
+  return b;
+}
+
+bool within(const Bound& b, Real v) {
+  const bool lo_ok = b.lo_open ? v > b.lo : v >= b.lo;
+  const bool hi_ok = b.hi_open ? v < b.hi : v <= b.hi;
+  return lo_ok && hi_ok;
+}
+
+std::string bound_text(const std::string& range) {
+  if (range.front() == '(' || range.front() == '[') return "must be in " + range;
+  return "must be " + range;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Scalar and vector values
+// ---------------------------------------------------------------------------------------------
+
+/// One value of the case file: its node and its key path.
+struct Field {
+  const Ctx& ctx;
+  YAML::Node node;
+  std::string path;
+  int key_line = 0;  ///< line of the key it is the value of (a null value has no line of its own)
+
+  [[noreturn]] void fail(const std::string& msg) const {
+    fail_at(ctx, node.IsNull() && key_line > 0 ? key_line : line_of(node), path, msg);
+  }
+};
+
+const CaseKeyDoc& doc_of(const std::string& path) {
+  const CaseKeyDoc* doc = find_case_key(normalize_key_path(path));
+  if (doc == nullptr) throw std::logic_error("case key not in the registry: " + path);
+  return *doc;
+}
+
+void check_range(const Field& f, Real v) {
+  const std::string& range = doc_of(f.path).range;
+  if (!within(parse_bound(range), v)) f.fail(fmt::format("{}, got {}", bound_text(range), v));
+}
+
+template <class T>
+T scalar_as(const Field& f, const char* what) {
+  T v{};
+  if (!f.node.IsScalar() || !YAML::convert<T>::decode(f.node, v)) {
+    f.fail(fmt::format("expected {}, got {}", what, describe(f.node)));
+  }
+  return v;
+}
+
+void decode(const Field& f, Real& out) {
+  out = scalar_as<Real>(f, "a number");
+  if (!std::isfinite(out)) f.fail(fmt::format("expected a finite number, got {}", out));
+  check_range(f, out);
+}
+
+void decode(const Field& f, int& out) {
+  out = scalar_as<int>(f, "an integer");
+  check_range(f, out);
+}
+
+void decode(const Field& f, bool& out) { out = scalar_as<bool>(f, "true or false"); }
+
+void decode(const Field& f, std::string& out) {
+  out = scalar_as<std::string>(f, "a string");
+  if (out.empty()) f.fail("must not be empty");
+}
+
+void expect_list(const Field& f, std::size_t size, const char* what) {
+  if (!f.node.IsSequence() || f.node.size() != size) {
+    f.fail(fmt::format("expected {}, got {}", what, describe(f.node)));
+  }
+}
+
+Field item(const Field& f, std::size_t i) {
+  return Field{f.ctx, f.node[i], fmt::format("{}[{}]", f.path, i), line_of(f.node)};
+}
+
+void decode(const Field& f, Vec2& out) {
+  expect_list(f, 2, "a list of 2 numbers [x, y]");
+  for (std::size_t i = 0; i < 2; ++i) {
+    const Field c = item(f, i);
+    out[static_cast<int>(i)] = scalar_as<Real>(c, "a number");
+    if (!std::isfinite(out[static_cast<int>(i)])) c.fail("expected a finite number");
+  }
+}
+
+void decode(const Field& f, std::array<bool, 2>& out) {
+  expect_list(f, 2, "a list of 2 booleans [x, y]");
+  for (std::size_t i = 0; i < 2; ++i) out[i] = scalar_as<bool>(item(f, i), "true or false");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Maps
+// ---------------------------------------------------------------------------------------------
+
+/// A map of the case file. Construction rejects keys the registry does not list under this
+/// path; finish() rejects keys that are listed but were not read (not used in this variant).
+class MapReader {
+ public:
+  MapReader(const Ctx& ctx, const YAML::Node& node, std::string path, int parent_line)
+      : ctx_(ctx),
+        node_(absent(node) ? YAML::Node(YAML::NodeType::Map) : node),
+        path_(std::move(path)),
+        line_(parent_line) {
+    if (absent(node)) return;
+    line_ = line_of(node_);
+    if (!node_.IsMap()) fail_at(ctx_, line_, path_, "expected a map, got " + describe(node_));
+    check_keys();
+  }
+
+  MapReader(const Field& f, int parent_line) : MapReader(f.ctx, f.node, f.path, parent_line) {}
+
+  [[nodiscard]] bool has(const std::string& key) const { return bool(node_[key]); }
+  [[nodiscard]] int line() const { return line_; }
+  [[nodiscard]] const std::string& path() const { return path_; }
+  [[nodiscard]] const Ctx& ctx() const { return ctx_; }
+  [[nodiscard]] std::string child(const std::string& key) const { return join_path(path_, key); }
+
+  /// The value under `key`, which must be present.
+  [[nodiscard]] Field field(const std::string& key) const {
+    if (!has(key)) fail_at(ctx_, line_, child(key), "required key is missing");
+    used_.insert(key);
+    return Field{ctx_, node_[key], child(key), key_line(key)};
+  }
+
+  /// A sub-map; absent or null reads as an empty map.
+  [[nodiscard]] MapReader map(const std::string& key) const {
+    used_.insert(key);
+    return MapReader(ctx_, node_[key], child(key), line_);
+  }
+
+  template <class T>
+  [[nodiscard]] T get(const std::string& key, T fallback) const {
+    if (!has(key)) return fallback;
+    T v{};
+    decode(field(key), v);
+    return v;
+  }
+
+  template <class T>
+  [[nodiscard]] T required(const std::string& key) const {
+    T v{};
+    decode(field(key), v);
+    return v;
+  }
+
+  /// Rejects keys that are known but were not read; `why` says why they do not apply.
+  void finish(const std::string& why) const {
+    for (const auto& kv : node_) {
+      const std::string key = kv.first.Scalar();
+      if (used_.count(key) == 0) fail_at(ctx_, line_of(kv.first), child(key), why + "; remove it");
+    }
+  }
+
+ private:
+  static bool absent(const YAML::Node& node) { return !node.IsDefined() || node.IsNull(); }
+
+  [[nodiscard]] int key_line(const std::string& key) const {
+    for (const auto& kv : node_) {
+      if (kv.first.Scalar() == key) return line_of(kv.first);
+    }
+    return line_;
+  }
+
+  void check_keys() const {
+    const std::vector<std::string> known = case_key_children(normalize_key_path(path_));
+    std::set<std::string> seen;
+    for (const auto& kv : node_) {
+      const int at = line_of(kv.first);
+      if (!kv.first.IsScalar()) fail_at(ctx_, at, path_, "a key must be a plain name");
+      const std::string key = kv.first.Scalar();
+      if (!seen.insert(key).second) fail_at(ctx_, at, child(key), "duplicate key");
+      if (std::find(known.begin(), known.end(), key) != known.end()) continue;
+      const std::string hint = suggestion(key, known);
+      fail_at(
+          ctx_, at, child(key),
+          hint.empty() ? "unknown key (known here: " + join(known) + ")" : "unknown key" + hint);
+    }
+  }
+
+  const Ctx& ctx_;
+  YAML::Node node_;
+  std::string path_;
+  int line_;
+  mutable std::set<std::string> used_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Choices
+// ---------------------------------------------------------------------------------------------
+
+template <class E>
+struct Choice {
+  const char* name;
+  E value;
+};
+
+template <class E, std::size_t N>
+using Choices = std::array<Choice<E>, N>;
+
+constexpr Choices<KernelKind, 2> kernel_choices() {
+  return {{{"cubic_spline", KernelKind::cubic_spline}, {"wendland_c2", KernelKind::wendland_c2}}};
+}
+constexpr Choices<PressureGradientKind, 2> gradient_choices() {
+  return {{{"symmetric", PressureGradientKind::symmetric},
+           {"difference", PressureGradientKind::difference}}};
+}
+constexpr Choices<PpeSourceKind, 3> source_choices() {
+  return {{{"density", PpeSourceKind::density},
+           {"divergence", PpeSourceKind::divergence},
+           {"mixed", PpeSourceKind::mixed}}};
+}
+constexpr Choices<PpeSolverKind, 2> solver_choices() {
+  return {{{"cg_jacobi", PpeSolverKind::cg_jacobi},
+           {"bicgstab_jacobi", PpeSolverKind::bicgstab_jacobi}}};
+}
+constexpr Choices<InitialVelocityKind, 2> velocity_choices() {
+  return {{{"uniform", InitialVelocityKind::uniform},
+           {"taylor_green", InitialVelocityKind::taylor_green}}};
+}
+constexpr Choices<PorousClosure, 3> closure_choices() {
+  return {{{"wu2020", PorousClosure::wu2020},
+           {"direct", PorousClosure::direct},
+           {"engelund", PorousClosure::engelund}}};
+}
+
+template <class E, std::size_t N>
+std::vector<std::string> choice_names(const Choices<E, N>& table) {
+  std::vector<std::string> names;
+  for (const auto& c : table) names.emplace_back(c.name);
+  return names;
+}
+
+template <class E, std::size_t N>
+std::string name_of(const Choices<E, N>& table, E value) {
+  for (const auto& c : table) {
+    if (c.value == value) return c.name;
+  }
+  throw std::logic_error("case loader: enum value without a name");
+}
+
+template <class E, std::size_t N>
+E read_choice(const MapReader& m, const std::string& key, const Choices<E, N>& table, E fallback) {
+  const std::vector<std::string> names = choice_names(table);
+  if (doc_of(m.child(key)).range != join(names)) {
+    throw std::logic_error("case key registry and loader disagree on the choices of " +
+                           m.child(key));
+  }
+  if (!m.has(key)) return fallback;
+  const Field f = m.field(key);
+  const std::string given = scalar_as<std::string>(f, "a name");
+  for (const auto& c : table) {
+    if (given == c.name) return c.value;
+  }
+  f.fail(fmt::format("unknown choice '{}', allowed: {}{}", given, join(names),
+                     suggestion(given, names)));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Shapes
+// ---------------------------------------------------------------------------------------------
+
+void check_box_order(const Field& f, const Vec2& lo, const Vec2& hi, const std::string& lo_key) {
+  if (hi[0] > lo[0] && hi[1] > lo[1]) return;
+  f.fail(fmt::format("must be > {} on each axis (non-zero area), got {} vs {}", lo_key,
+                     vec_text(hi), vec_text(lo)));
+}
+
+BoxShape read_box(const MapReader& m) {
+  BoxShape box{m.required<Vec2>("min"), m.required<Vec2>("max")};
+  check_box_order(m.field("max"), box.lo, box.hi, "min");
+  m.finish("not used here");
+  return box;
+}
+
+Real signed_area(const std::vector<Vec2>& v) {
+  Real a = 0;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const Vec2& p = v[i];
+    const Vec2& q = v[(i + 1) % v.size()];
+    a += p[0] * q[1] - q[0] * p[1];
+  }
+  return 0.5 * a;
+}
+
+std::array<Vec2, 2> bounds_of(const std::vector<Vec2>& v) {
+  std::array<Vec2, 2> b{v.front(), v.front()};
+  for (const auto& p : v) {
+    for (int d = 0; d < 2; ++d) {
+      b[0][d] = std::min(b[0][d], p[d]);
+      b[1][d] = std::max(b[1][d], p[d]);
+    }
+  }
+  return b;
+}
+
+PolygonShape read_polygon(const Field& f) {
+  if (!f.node.IsSequence()) f.fail("expected a list of [x, y] vertices, got " + describe(f.node));
+  PolygonShape poly;
+  for (std::size_t i = 0; i < f.node.size(); ++i) decode(item(f, i), poly.vertices.emplace_back());
+  if (poly.vertices.size() < 3) {
+    f.fail(fmt::format("a polygon needs at least 3 vertices, got {}", poly.vertices.size()));
+  }
+  const auto b = bounds_of(poly.vertices);
+  const Real scale = (b[1][0] - b[0][0]) * (b[1][1] - b[0][1]);
+  if (!(std::abs(signed_area(poly.vertices)) > 1e-12 * scale) || scale <= 0) {
+    f.fail("polygon has zero area");
+  }
+  return poly;
+}
+
+/// The one shape (box or polygon) of a region item.
+Shape read_shape(const MapReader& m) {
+  const bool box = m.has("box");
+  const bool polygon = m.has("polygon");
+  if (box && polygon) fail_at(m.ctx(), m.line(), m.path(), "give either box or polygon, not both");
+  if (box) return read_box(m.map("box"));
+  if (polygon) return read_polygon(m.field("polygon"));
+  fail_at(m.ctx(), m.line(), m.path(), "a region needs a shape: box or polygon");
+}
+
+std::vector<Vec2> vertices_of(const Shape& shape) {
+  if (const auto* b = std::get_if<BoxShape>(&shape)) {
+    return {b->lo, {{b->hi[0], b->lo[1]}}, b->hi, {{b->lo[0], b->hi[1]}}};
+  }
+  return std::get<PolygonShape>(shape).vertices;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Sections
+// ---------------------------------------------------------------------------------------------
+
+DomainSpec read_domain(const MapReader& m) {
+  DomainSpec d;
+  d.lo = m.required<Vec2>("min");
+  d.hi = m.required<Vec2>("max");
+  check_box_order(m.field("max"), d.lo, d.hi, "domain.min");
+  d.periodic = m.get("periodic", d.periodic);
+  return d;
+}
+
+PhysicsSpec read_physics(const MapReader& m) {
+  PhysicsSpec p;
+  p.gravity = m.get("gravity", p.gravity);
+  p.slope = m.get("slope", p.slope);
+  p.density = m.get("density", p.density);
+  p.viscosity = m.get("viscosity", p.viscosity);
+  return p;
+}
+
+PpeSpec read_ppe(const MapReader& m) {
+  PpeSpec p;
+  p.source = read_choice(m, "source", source_choices(), p.source);
+  p.mixed_weight = m.get("mixed_weight", p.mixed_weight);
+  p.solver = read_choice(m, "solver", solver_choices(), p.solver);
+  p.tolerance = m.get("tolerance", p.tolerance);
+  p.max_iterations = m.get("max_iterations", p.max_iterations);
+  return p;
+}
+
+ShiftingSpec read_shifting(const MapReader& m) {
+  ShiftingSpec s;
+  s.enabled = m.get("enabled", s.enabled);
+  s.coefficient = m.get("coefficient", s.coefficient);
+  return s;
+}
+
+NumericsSpec read_numerics(const MapReader& m) {
+  NumericsSpec n;
+  n.dx = m.required<Real>("dx");
+  n.h_over_dx = m.get("h_over_dx", n.h_over_dx);
+  n.kernel = read_choice(m, "kernel", kernel_choices(), n.kernel);
+  n.cfl = m.get("cfl", n.cfl);
+  n.dt_max = m.get("dt_max", n.dt_max);
+  n.dt_min = m.get("dt_min", n.dt_min);
+  if (n.dt_min >= n.dt_max) {
+    if (m.has("dt_min")) {
+      m.field("dt_min").fail(
+          fmt::format("must be < numerics.dt_max ({}), got {}", n.dt_max, n.dt_min));
+    }
+    m.field("dt_max").fail(
+        fmt::format("must be > numerics.dt_min ({}), got {}", n.dt_min, n.dt_max));
+  }
+  n.free_surface_threshold = m.get("free_surface_threshold", n.free_surface_threshold);
+  n.wall_layers = m.get("wall_layers", n.wall_layers);
+  n.pressure_gradient =
+      read_choice(m, "pressure_gradient", gradient_choices(), n.pressure_gradient);
+  n.ppe = read_ppe(m.map("ppe"));
+  n.shifting = read_shifting(m.map("shifting"));
+  return n;
+}
+
+OutputSpec read_output(const MapReader& m) {
+  OutputSpec o;
+  o.directory = m.get("directory", o.directory);
+  o.interval = m.get("interval", o.interval);
+  o.vtk = m.get("vtk", o.vtk);
+  return o;
+}
+
+TimeSpec read_time(const MapReader& m) { return TimeSpec{m.required<Real>("end")}; }
+
+// ---------------------------------------------------------------------------------------------
+// Region lists
+// ---------------------------------------------------------------------------------------------
+
+/// Calls read(item) for each item of the list under `key`; absent or null is an empty list.
+template <class Read>
+void for_each_item(const MapReader& top, const std::string& key, Read read) {
+  if (!top.has(key)) return;
+  const Field list = top.field(key);
+  if (list.node.IsNull()) return;
+  if (!list.node.IsSequence()) list.fail("expected a list, got " + describe(list.node));
+  for (std::size_t i = 0; i < list.node.size(); ++i) {
+    const Field f = item(list, i);
+    read(MapReader(f, line_of(list.node)), SourceRef{f.path, line_of(f.node)});
+  }
+}
+
+InitialVelocitySpec read_initial_velocity(const MapReader& m) {
+  InitialVelocitySpec v;
+  v.kind = read_choice(m, "type", velocity_choices(), v.kind);
+  if (v.kind == InitialVelocityKind::uniform) {
+    v.value = m.get("value", v.value);
+  } else {
+    v.amplitude = m.get("amplitude", v.amplitude);
+    v.wavelength = m.get("wavelength", v.wavelength);
+  }
+  m.finish("not used with type: " + name_of(velocity_choices(), v.kind));
+  return v;
+}
+
+FluidRegionSpec read_fluid_region(const MapReader& m, SourceRef where) {
+  FluidRegionSpec r{read_shape(m), {}, std::move(where)};
+  if (m.has("initial_velocity")) {
+    r.initial_velocity = read_initial_velocity(m.map("initial_velocity"));
+  }
+  m.finish("not used here");
+  return r;
+}
+
+void read_tank_sides(const Field& f, WallRegionSpec& w) {
+  if (!f.node.IsSequence()) f.fail("expected a list of sides, got " + describe(f.node));
+  if (f.node.size() == 0) f.fail("needs at least one of left, right, bottom, top");
+  w.left = w.right = w.bottom = w.top = false;
+  const std::vector<std::string> names{"left", "right", "bottom", "top"};
+  const std::array<bool*, 4> flags{&w.left, &w.right, &w.bottom, &w.top};
+  for (std::size_t i = 0; i < f.node.size(); ++i) {
+    const Field s = item(f, i);
+    const std::string name = scalar_as<std::string>(s, "a side name");
+    const auto it = std::find(names.begin(), names.end(), name);
+    if (it == names.end()) {
+      s.fail(fmt::format("unknown side '{}', allowed: {}{}", name, join(names),
+                         suggestion(name, names)));
+    }
+    bool& flag = *flags[static_cast<std::size_t>(it - names.begin())];
+    if (flag) s.fail(fmt::format("side '{}' is listed twice", name));
+    flag = true;
+  }
+}
+
+WallRegionSpec read_wall_region(const MapReader& m, SourceRef where) {
+  WallRegionSpec w;
+  w.where = std::move(where);
+  if (!m.has("tank")) {
+    w.shape = read_shape(m);
+    return w;
+  }
+  if (m.has("box") || m.has("polygon")) {
+    fail_at(m.ctx(), m.line(), m.path(), "give one of tank, box, polygon, not several");
+  }
+  const MapReader t = m.map("tank");
+  w.kind = WallKind::tank;
+  w.shape = BoxShape{t.required<Vec2>("min"), t.required<Vec2>("max")};
+  const auto& box = std::get<BoxShape>(w.shape);
+  check_box_order(t.field("max"), box.lo, box.hi, "tank.min");
+  if (t.has("sides")) read_tank_sides(t.field("sides"), w);
+  t.finish("not used here");
+  return w;
+}
+
+void read_closure_parameters(const MapReader& m, PorousZoneSpec& z) {
+  if (z.closure == PorousClosure::direct) {
+    z.kp = m.required<Real>("kp");
+    z.cf = m.required<Real>("cf");
+    return;
+  }
+  z.d50 = m.required<Real>("d50");
+  if (z.closure == PorousClosure::engelund) {
+    z.alpha = m.get("alpha", z.alpha);
+    z.beta = m.get("beta", z.beta);
+  }
+}
+
+PorousZoneSpec read_porous_zone(const MapReader& m, SourceRef where) {
+  PorousZoneSpec z;
+  z.where = std::move(where);
+  z.shape = read_shape(m);
+  z.porosity = m.get("porosity", z.porosity);
+  z.closure = read_choice(m, "closure", closure_choices(), z.closure);
+  read_closure_parameters(m, z);
+  m.finish("not used with closure: " + name_of(closure_choices(), z.closure));
+  return z;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Checks across sections
+// ---------------------------------------------------------------------------------------------
+
+void check_inside_domain(const Ctx& ctx, const DomainSpec& d, const Shape& shape,
+                         const SourceRef& where) {
+  const Real eps = 1e-9 * std::max(d.hi[0] - d.lo[0], d.hi[1] - d.lo[1]);
+  for (const Vec2& p : vertices_of(shape)) {
+    const bool in = p[0] >= d.lo[0] - eps && p[0] <= d.hi[0] + eps && p[1] >= d.lo[1] - eps &&
+                    p[1] <= d.hi[1] + eps;
+    if (in) continue;
+    fail_at(ctx, where.line, where.path,
+            fmt::format("lies outside the domain: vertex {} is not within domain.min {} and "
+                        "domain.max {}",
+                        vec_text(p), vec_text(d.lo), vec_text(d.hi)));
+  }
+}
+
+void check_tank_in_domain(const Ctx& ctx, const CaseSpec& s, const WallRegionSpec& w) {
+  const auto& b = std::get<BoxShape>(w.shape);
+  const Real t = s.numerics.wall_layers * s.numerics.dx;
+  const auto& d = s.domain;
+  const Real eps = 1e-9 * std::max(d.hi[0] - d.lo[0], d.hi[1] - d.lo[1]);
+  const std::array<std::pair<const char*, bool>, 4> outside{{
+      {"left", w.left && b.lo[0] - t < d.lo[0] - eps},
+      {"right", w.right && b.hi[0] + t > d.hi[0] + eps},
+      {"bottom", w.bottom && b.lo[1] - t < d.lo[1] - eps},
+      {"top", w.top && b.hi[1] + t > d.hi[1] + eps},
+  }};
+  for (const auto& [side, out] : outside) {
+    if (!out) continue;
+    fail_at(ctx, w.where.line, w.where.path,
+            fmt::format("the {} tank wall ({} m thick: numerics.wall_layers * numerics.dx) lies "
+                        "outside the domain",
+                        side, t));
+  }
+}
+
+bool boxes_overlap(const Shape& a, const Shape& b) {
+  const auto ba = bounds_of(vertices_of(a));
+  const auto bb = bounds_of(vertices_of(b));
+  for (int d = 0; d < 2; ++d) {
+    if (std::min(ba[1][d], bb[1][d]) <= std::max(ba[0][d], bb[0][d])) return false;
+  }
+  return true;
+}
+
+bool same_parameters(const PorousZoneSpec& a, const PorousZoneSpec& b) {
+  return a.porosity == b.porosity && a.closure == b.closure && a.d50 == b.d50 && a.kp == b.kp &&
+         a.cf == b.cf && a.alpha == b.alpha && a.beta == b.beta;
+}
+
+void check_porous_overlaps(const Ctx& ctx, const std::vector<PorousZoneSpec>& zones) {
+  for (std::size_t j = 0; j < zones.size(); ++j) {
+    for (std::size_t i = 0; i < j; ++i) {
+      if (!boxes_overlap(zones[i].shape, zones[j].shape)) continue;
+      if (same_parameters(zones[i], zones[j])) continue;
+      fail_at(ctx, zones[j].where.line, zones[j].where.path,
+              fmt::format("conflicting porous zones {} and {} overlap (their bounding boxes "
+                          "intersect and their porosity or closure parameters differ)",
+                          zones[i].where.path, zones[j].where.path));
+    }
+  }
+}
+
+void check_case(const Ctx& ctx, const CaseSpec& s) {
+  for (const auto& f : s.fluid) check_inside_domain(ctx, s.domain, f.shape, f.where);
+  for (const auto& w : s.walls) {
+    if (w.kind == WallKind::tank) {
+      check_tank_in_domain(ctx, s, w);
+    } else {
+      check_inside_domain(ctx, s.domain, w.shape, w.where);
+    }
+  }
+  for (const auto& z : s.porous) check_inside_domain(ctx, s.domain, z.shape, z.where);
+  check_porous_overlaps(ctx, s.porous);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The whole case
+// ---------------------------------------------------------------------------------------------
+
+YAML::Node parse_yaml(const Ctx& ctx, const std::string& text) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    fail_at(ctx, e.mark.line + 1, "", "YAML syntax error: " + e.msg);
+  }
+  if (!root.IsDefined() || root.IsNull()) fail_at(ctx, 0, "", "the case file is empty");
+  if (!root.IsMap()) {
+    fail_at(ctx, line_of(root), "",
+            "the top level must be a map of sections (name, domain, ...), got " + describe(root));
+  }
+  return root;
+}
+
+CaseSpec read_case(const Ctx& ctx, const YAML::Node& root) {
+  const MapReader top(ctx, root, "", 1);
+  CaseSpec s;
+  s.source_file = ctx.file;
+  s.name = top.get("name", s.name);
+  s.domain = read_domain(top.map("domain"));
+  s.physics = read_physics(top.map("physics"));
+  s.numerics = read_numerics(top.map("numerics"));
+  if (!top.has("fluid")) fail_at(ctx, top.line(), "fluid", "required key is missing");
+  for_each_item(top, "fluid", [&](const MapReader& m, SourceRef w) {
+    s.fluid.push_back(read_fluid_region(m, std::move(w)));
+  });
+  if (s.fluid.empty()) top.field("fluid").fail("at least one fluid region is required");
+  for_each_item(top, "walls", [&](const MapReader& m, SourceRef w) {
+    s.walls.push_back(read_wall_region(m, std::move(w)));
+  });
+  for_each_item(top, "porous", [&](const MapReader& m, SourceRef w) {
+    s.porous.push_back(read_porous_zone(m, std::move(w)));
+  });
+  s.output = read_output(top.map("output"));
+  s.time = read_time(top.map("time"));
+  check_case(ctx, s);
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Writing
+// ---------------------------------------------------------------------------------------------
+
+std::string quoted(const std::string& s) {
+  YAML::Emitter e;
+  e << YAML::DoubleQuoted << s;
+  return e.c_str();
+}
+
+std::string bool_text(bool b) { return b ? "true" : "false"; }
+
+std::string shape_yaml(const Shape& shape) {
+  if (const auto* b = std::get_if<BoxShape>(&shape)) {
+    return fmt::format("box: {{min: {}, max: {}}}", vec_text(b->lo), vec_text(b->hi));
+  }
+  std::string v;
+  for (const auto& p : std::get<PolygonShape>(shape).vertices) {
+    v += (v.empty() ? "" : ", ") + vec_text(p);
+  }
+  return "polygon: [" + v + "]";
+}
+
+std::string fluid_yaml(const FluidRegionSpec& f) {
+  const auto& v = f.initial_velocity;
+  const std::string iv = v.kind == InitialVelocityKind::uniform
+                             ? fmt::format("{{type: uniform, value: {}}}", vec_text(v.value))
+                             : fmt::format("{{type: taylor_green, amplitude: {}, wavelength: {}}}",
+                                           v.amplitude, v.wavelength);
+  return fmt::format("  - {}\n    initial_velocity: {}\n", shape_yaml(f.shape), iv);
+}
+
+std::string wall_yaml(const WallRegionSpec& w) {
+  if (w.kind != WallKind::tank) return fmt::format("  - {}\n", shape_yaml(w.shape));
+  std::vector<std::string> sides;
+  if (w.left) sides.emplace_back("left");
+  if (w.right) sides.emplace_back("right");
+  if (w.bottom) sides.emplace_back("bottom");
+  if (w.top) sides.emplace_back("top");
+  const auto& b = std::get<BoxShape>(w.shape);
+  return fmt::format("  - tank: {{min: {}, max: {}, sides: [{}]}}\n", vec_text(b.lo),
+                     vec_text(b.hi), join(sides));
+}
+
+std::string porous_yaml(const PorousZoneSpec& z) {
+  std::string out = fmt::format("  - {}\n    porosity: {}\n    closure: {}\n", shape_yaml(z.shape),
+                                z.porosity, name_of(closure_choices(), z.closure));
+  if (z.closure == PorousClosure::direct) {
+    return out + fmt::format("    kp: {}\n    cf: {}\n", z.kp, z.cf);
+  }
+  out += fmt::format("    d50: {}\n", z.d50);
+  if (z.closure == PorousClosure::engelund) {
+    out += fmt::format("    alpha: {}\n    beta: {}\n", z.alpha, z.beta);
+  }
+  return out;
+}
+
+template <class T, class F>
+std::string list_yaml(const std::string& key, const std::vector<T>& items, F item_yaml) {
+  if (items.empty()) return key + ": []\n";
+  std::string out = key + ":\n";
+  for (const auto& i : items) out += item_yaml(i);
+  return out;
+}
+
+std::string head_yaml(const CaseSpec& s) {
+  const auto& d = s.domain;
+  const auto& p = s.physics;
+  return fmt::format(
+      "name: {}\n"
+      "domain:\n  min: {}\n  max: {}\n  periodic: [{}, {}]\n"
+      "physics:\n  gravity: {}\n  slope: {}\n  density: {}\n  viscosity: {}\n",
+      quoted(s.name), vec_text(d.lo), vec_text(d.hi), bool_text(d.periodic[0]),
+      bool_text(d.periodic[1]), vec_text(p.gravity), num(p.slope), num(p.density),
+      num(p.viscosity));
+}
+
+std::string numerics_yaml(const NumericsSpec& n) {
+  return fmt::format(
+      "numerics:\n  dx: {}\n  h_over_dx: {}\n  kernel: {}\n  cfl: {}\n  dt_max: {}\n"
+      "  dt_min: {}\n  free_surface_threshold: {}\n  wall_layers: {}\n  pressure_gradient: {}\n"
+      "  ppe:\n    source: {}\n    mixed_weight: {}\n    solver: {}\n    tolerance: {}\n"
+      "    max_iterations: {}\n"
+      "  shifting:\n    enabled: {}\n    coefficient: {}\n",
+      num(n.dx), num(n.h_over_dx), name_of(kernel_choices(), n.kernel), num(n.cfl), num(n.dt_max),
+      num(n.dt_min), num(n.free_surface_threshold), n.wall_layers,
+      name_of(gradient_choices(), n.pressure_gradient), name_of(source_choices(), n.ppe.source),
+      num(n.ppe.mixed_weight), name_of(solver_choices(), n.ppe.solver), num(n.ppe.tolerance),
+      n.ppe.max_iterations, bool_text(n.shifting.enabled), num(n.shifting.coefficient));
+}
+
+std::string tail_yaml(const CaseSpec& s) {
+  return fmt::format("output:\n  directory: {}\n  interval: {}\n  vtk: {}\ntime:\n  end: {}\n",
+                     quoted(s.output.directory), num(s.output.interval), bool_text(s.output.vtk),
+                     num(s.time.end));
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Public interface
+// ---------------------------------------------------------------------------------------------
+
+CaseSpec load_case_from_string(const std::string& yaml_text, const std::string& source_name) {
+  const Ctx ctx{source_name};
+  return read_case(ctx, parse_yaml(ctx, yaml_text));
+}
+
+CaseSpec load_case(const std::filesystem::path& file) {
+  const Ctx ctx{file.string()};
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec)) {
+    fail_at(ctx, 0, "", "cannot read the case file: no such file");
+  }
+  if (!std::filesystem::is_regular_file(file, ec)) {
+    fail_at(ctx, 0, "", "cannot read the case file: not a regular file");
+  }
+  std::ifstream in(file, std::ios::binary);
+  if (!in.is_open()) fail_at(ctx, 0, "", "cannot read the case file: cannot open it");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) fail_at(ctx, 0, "", "cannot read the case file: read error");
+  return load_case_from_string(text.str(), ctx.file);
+}
+
+std::string case_to_yaml(const CaseSpec& spec) {
+  std::string out = "# porosph case, fully resolved (every default filled in)";
+  std::string from = spec.source_file;
+  std::replace(from.begin(), from.end(), '\n', ' ');
+  out += from.empty() ? "\n" : " from " + from + "\n";
+  out += head_yaml(spec) + numerics_yaml(spec.numerics);
+  out += list_yaml("fluid", spec.fluid, fluid_yaml);
+  out += list_yaml("walls", spec.walls, wall_yaml);
+  out += list_yaml("porous", spec.porous, porous_yaml);
+  return out + tail_yaml(spec);
+}
+
+}  // namespace porosph

@@ -1,0 +1,163 @@
+#pragma once
+// CaseSpec: the plain, validated description of a simulation case.
+//
+// Produced by io/case_loader from a YAML file; consumed by app/ to build a Simulation. It holds
+// no YAML and no particles. Every field corresponds to one documented key of docs/case-format.md
+// (key path in the comment) and carries its default here, so a default-constructed member is the
+// documented default.
+
+#include <array>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "porosph/core/options.hpp"
+#include "porosph/core/types.hpp"
+
+namespace porosph {
+
+/// Axis-aligned rectangle [lo, hi].
+struct BoxShape {
+  Vec2 lo;
+  Vec2 hi;
+};
+
+/// Simple (non-self-intersecting) polygon, vertices in order, closed implicitly.
+struct PolygonShape {
+  std::vector<Vec2> vertices;
+};
+
+using Shape = std::variant<BoxShape, PolygonShape>;
+
+/// Where in the case file a value came from, for error messages raised after loading.
+struct SourceRef {
+  std::string path;  ///< key path, e.g. "fluid[1]"
+  int line = 0;      ///< 1-based line in the case file (0: not from a file)
+};
+
+enum class InitialVelocityKind { uniform, taylor_green };
+
+/// fluid[i].initial_velocity
+struct InitialVelocitySpec {
+  InitialVelocityKind kind = InitialVelocityKind::uniform;
+  Vec2 value{};            ///< uniform: velocity [m/s]
+  Real amplitude = 1.0;    ///< taylor_green: U [m/s]
+  Real wavelength = 1.0;   ///< taylor_green: L [m] (u = -U cos(2 pi x/L) sin(2 pi y/L))
+};
+
+/// fluid[i]: a region filled with fluid particles on the dx lattice.
+struct FluidRegionSpec {
+  Shape shape;
+  InitialVelocitySpec initial_velocity;
+  SourceRef where;
+};
+
+enum class WallKind { solid, tank };
+
+/// walls[i]: either a solid region filled with wall particles, or a rectangular tank whose
+/// walls (wall_layers thick) are laid outside the rectangle on the chosen sides.
+struct WallRegionSpec {
+  WallKind kind = WallKind::solid;
+  Shape shape;              ///< solid: the region; tank: a BoxShape, the inner (wet) rectangle
+  bool left = true;         ///< tank only: which sides have walls
+  bool right = true;
+  bool bottom = true;
+  bool top = false;
+  SourceRef where;
+};
+
+enum class PorousClosure {
+  /// Kp, Cf from d50 and n (Wu et al. 2020 eq. 12 in the corrected form of METHOD.md §2).
+  wu2020,
+  /// Kp and Cf given directly.
+  direct,
+  /// Engelund / van Gent style coefficients alpha, beta with d50 and n (olaFlow convention).
+  engelund,
+};
+
+/// porous[i]: a porous zone of porosity n.
+struct PorousZoneSpec {
+  Shape shape;
+  Real porosity = 1.0;      ///< n in (0, 1]
+  PorousClosure closure = PorousClosure::wu2020;
+  Real d50 = 0.0;           ///< median stone size [m] (wu2020, engelund)
+  Real kp = 0.0;            ///< permeability [m^2] (direct)
+  Real cf = 0.0;            ///< Forchheimer coefficient [-] (direct)
+  Real alpha = 1000.0;      ///< engelund linear coefficient [-]
+  Real beta = 1.1;          ///< engelund quadratic coefficient [-]
+  SourceRef where;
+};
+
+/// domain: the bounding box of every particle; along a periodic axis it is also the period.
+struct DomainSpec {
+  Vec2 lo{};
+  Vec2 hi{};
+  std::array<bool, 2> periodic{false, false};
+};
+
+/// physics
+struct PhysicsSpec {
+  Vec2 gravity{0.0, -9.81};  ///< body acceleration [m/s^2]
+  Real slope = 0.0;          ///< channel slope S [-]; gravity is rotated by atan(S) toward +x
+  Real density = 1000.0;     ///< rho0 [kg/m^3]
+  Real viscosity = 1.0e-6;   ///< kinematic viscosity nu [m^2/s]
+};
+
+
+/// numerics.ppe
+struct PpeSpec {
+  PpeSourceKind source = PpeSourceKind::density;
+  Real mixed_weight = 0.5;   ///< mixed: weight of the density-invariant part in [0, 1]
+  PpeSolverKind solver = PpeSolverKind::cg_jacobi;
+  Real tolerance = 1.0e-6;   ///< relative residual |b - Ax| / |b|
+  int max_iterations = 2000;
+};
+
+/// numerics.shifting (Lind et al. 2012 Fickian shifting)
+struct ShiftingSpec {
+  bool enabled = false;
+  Real coefficient = 2.0;    ///< A in D = A h |u|_max dt
+};
+
+/// numerics
+struct NumericsSpec {
+  Real dx = 0.0;                    ///< initial particle spacing [m] (required)
+  Real h_over_dx = 1.3;             ///< smoothing length h / dx
+  KernelKind kernel = KernelKind::cubic_spline;
+  Real cfl = 0.2;                   ///< C in dt <= C h / u_max
+  Real dt_max = 1.0e-3;             ///< upper bound of dt [s]
+  Real dt_min = 1.0e-9;             ///< a step below this stops the run as unstable [s]
+  Real free_surface_threshold = 0.9;///< free surface where rho* < threshold * n rho0
+  int wall_layers = 3;              ///< layers of dummy wall particles in a tank wall
+  PressureGradientKind pressure_gradient = PressureGradientKind::symmetric;
+  PpeSpec ppe;
+  ShiftingSpec shifting;
+};
+
+/// output
+struct OutputSpec {
+  std::string directory = "output";  ///< relative paths resolve against the working directory
+  Real interval = 0.1;               ///< simulated time between particle snapshots [s]
+  bool vtk = true;                   ///< write .vtp/.pvd particle snapshots
+};
+
+/// time
+struct TimeSpec {
+  Real end = 1.0;  ///< simulated end time [s]
+};
+
+struct CaseSpec {
+  std::string name = "case";
+  std::string source_file;           ///< the YAML file it came from (for messages)
+  DomainSpec domain;
+  PhysicsSpec physics;
+  NumericsSpec numerics;
+  std::vector<FluidRegionSpec> fluid;
+  std::vector<WallRegionSpec> walls;
+  std::vector<PorousZoneSpec> porous;
+  OutputSpec output;
+  TimeSpec time;
+};
+
+}  // namespace porosph

@@ -1,0 +1,1 @@
+#include "porosph/kernels/kernel.hpp"

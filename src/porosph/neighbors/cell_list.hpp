@@ -1,0 +1,58 @@
+#pragma once
+// Cell-linked-list neighbour search (paper §3.3.4): square cells of side >= the search radius,
+// periodic cells wrapped, rebuilt every step. Produces a compressed (CSR) list of the neighbours
+// j != i with |r_ij| < radius, and the cell-sorted order used to reorder the particle store.
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "porosph/neighbors/periodicity.hpp"
+
+namespace porosph {
+
+class CellGrid {
+ public:
+  CellGrid() = default;
+  /// Cells of side >= cell_size covering the periodicity's domain. Throws InputError if a
+  /// periodic axis is shorter than three cells (the 3x3 stencil would visit a cell twice).
+  CellGrid(const Periodicity& per, Real cell_size);
+
+  [[nodiscard]] int cell_of(const VecD& r) const;
+  [[nodiscard]] int num_cells() const { return nc_[0] * nc_[1]; }
+  [[nodiscard]] std::array<int, 2> dims() const { return nc_; }
+  /// The (up to 9) cells adjacent to cell c, itself included, wrapped along periodic axes.
+  [[nodiscard]] int adjacent(int c, std::array<int, 9>& out) const;
+
+ private:
+  Periodicity per_;
+  std::array<int, 2> nc_{1, 1};
+  std::array<Real, 2> inv_size_{1, 1};
+};
+
+/// Cell-sorted order of the positions: new slot k holds old slot order[k] (a counting sort).
+[[nodiscard]] std::vector<std::size_t> cell_sorted_order(const CellGrid& grid,
+                                                         const std::vector<VecD>& r);
+
+class NeighborList {
+ public:
+  /// Rebuilds the list for positions r: all pairs with minimum-image distance < radius.
+  void build(const CellGrid& grid, const Periodicity& per, const std::vector<VecD>& r,
+             Real radius);
+
+  [[nodiscard]] std::span<const std::int32_t> of(std::size_t i) const {
+    return {indices_.data() + offsets_[i], indices_.data() + offsets_[i + 1]};
+  }
+  [[nodiscard]] std::size_t size() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
+  [[nodiscard]] std::size_t total_pairs() const { return indices_.size(); }
+  [[nodiscard]] Real radius() const { return radius_; }
+
+ private:
+  std::vector<std::int64_t> offsets_;
+  std::vector<std::int32_t> indices_;
+  std::vector<std::int32_t> cell_start_;
+  std::vector<std::int32_t> cell_particles_;
+  Real radius_ = 0;
+};
+
+}  // namespace porosph

@@ -1,0 +1,1 @@
+#include "porosph/operators/sph_operators.hpp"

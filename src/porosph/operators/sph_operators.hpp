@@ -1,0 +1,89 @@
+#pragma once
+// The discrete calculus: loops over particles and neighbour pairs, and the SPH operators of
+// METHOD.md §3 written as per-pair terms. Physics and the PPE are written against these, never
+// against raw kernel calls. OpenMP lives in `for_each_particle` only.
+//
+// Notation (docs/notation.md): r_ij = r_i - r_j (minimum image), u_ij = u_i - u_j,
+// grad_i W_ij = F(r) r_ij with F = (1/r) dW/dr, V_j = m_j / rho_j.
+
+#include <cstddef>
+#include <vector>
+
+#include "porosph/kernels/kernel.hpp"
+#include "porosph/neighbors/cell_list.hpp"
+
+namespace porosph {
+
+/// Runs fn(i) for i in [0, n) in parallel (static schedule: deterministic at a thread count).
+template <class Fn>
+void for_each_particle(std::size_t n, Fn&& fn) {
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) fn(i);
+}
+
+/// Everything needed to visit the neighbour pairs of a particle at current positions.
+struct PairContext {
+  const NeighborList& nl;
+  const Periodicity& per;
+  const std::vector<VecD>& r;
+  Real support;
+};
+
+/// Calls fn(j, r_ij, |r_ij|) for each neighbour j != i within the kernel support. The list may
+/// have been built with a larger radius (a skin); pairs are re-measured at the current positions.
+template <class Fn>
+inline void for_each_neighbor(const PairContext& ctx, std::size_t i, Fn&& fn) {
+  const Real s2 = ctx.support * ctx.support;
+  for (const std::int32_t js : ctx.nl.of(i)) {
+    const auto j = static_cast<std::size_t>(js);
+    const VecD r_ij = ctx.per.delta(ctx.r[i], ctx.r[j]);
+    const Real r2 = norm2(r_ij);
+    if (r2 >= s2) continue;
+    fn(j, r_ij, std::sqrt(r2));
+  }
+}
+
+/// Summation density, rho_i = sum_j m_j W_ij including j = i (Monaghan 1992).
+template <class K>
+inline Real density_summation(const K& k, const PairContext& ctx, const std::vector<Real>& m,
+                              std::size_t i) {
+  Real rho = m[i] * k.W(0.0);
+  for_each_neighbor(ctx, i, [&](std::size_t j, const VecD&, Real r) { rho += m[j] * k.W(r); });
+  return rho;
+}
+
+/// Pair term of the symmetric pressure gradient (grad p / rho)_i, Shao & Lo (2003), paper eq. 3:
+/// sum_j m_j (p_i / rho_i^2 + p_j / rho_j^2) grad_i W_ij.
+inline VecD grad_p_symmetric_pair(Real m_j, Real p_i, Real rho_i, Real p_j, Real rho_j, Real F,
+                                  const VecD& r_ij) {
+  return (m_j * (p_i / (rho_i * rho_i) + p_j / (rho_j * rho_j)) * F) * r_ij;
+}
+
+/// Pair term of the difference pressure gradient grad p_i = sum_j V_j (p_j - p_i) grad_i W_ij
+/// (zero-order consistent form, e.g. Lind et al. 2012); divide the sum by rho_i.
+inline VecD grad_p_difference_pair(Real V_j, Real p_i, Real p_j, Real F, const VecD& r_ij) {
+  return (V_j * (p_j - p_i) * F) * r_ij;
+}
+
+/// Pair term of the velocity divergence, (div u)_i = -(1/rho_i) sum_j m_j u_ij . grad_i W_ij.
+inline Real divergence_pair(Real m_j, const VecD& u_ij, Real F, const VecD& r_ij) {
+  return -m_j * F * dot(u_ij, r_ij);
+}
+
+/// Pair term of the laminar viscous acceleration of Morris et al. (1997), paper eq. 5:
+/// sum_j m_j 4 nu / (rho_i + rho_j) (r_ij . grad_i W_ij) / (|r_ij|^2 + eta^2) u_ij.
+inline VecD laplacian_morris1997_pair(Real m_j, Real nu, Real rho_i, Real rho_j, Real F, Real r2,
+                                      Real eta2, const VecD& u_ij) {
+  return (m_j * 4.0 * nu / (rho_i + rho_j) * F * r2 / (r2 + eta2)) * u_ij;
+}
+
+/// Coefficient c_ij of the Shao & Lo (2003) PPE Laplacian, paper eq. 6:
+/// div(grad p / rho)_i = sum_j c_ij (p_i - p_j),
+/// c_ij = m_j 8 / (rho_i + rho_j)^2 (r_ij . grad_i W_ij) / (|r_ij|^2 + eta^2)  (<= 0).
+inline Real ppe_laplacian_shao_lo2003_coeff(Real m_j, Real rho_i, Real rho_j, Real F, Real r2,
+                                            Real eta2) {
+  const Real s = rho_i + rho_j;
+  return m_j * 8.0 / (s * s) * F * r2 / (r2 + eta2);
+}
+
+}  // namespace porosph

@@ -1,0 +1,26 @@
+#pragma once
+// Fickian particle shifting, Lind, Xu, Stansby & Rogers (2012), option (off in the paper's
+// scheme). dr_i = -D grad C_i with D = A h |u|_max dt and
+//   grad C_i = sum_j V_j (1 + R (W_ij / W(dx))^4) grad_i W_ij,  R = 0.2
+// (the tensile correction of Monaghan 2000 as used by Lind et al.). Free-surface particles are
+// not shifted; their neighbours are shifted only tangentially to the surface (normal removed).
+// Velocities are corrected to the shifted position by a first-order Taylor expansion.
+
+#include "porosph/kernels/kernel.hpp"
+#include "porosph/operators/sph_operators.hpp"
+#include "porosph/particles/particle_store.hpp"
+
+namespace porosph {
+
+struct ShiftingParams {
+  Real dx;
+  Real diffusion;     ///< D [m^2]
+  Real max_fraction;  ///< cap on |dr| as a fraction of dx
+};
+
+/// Shifts fluid particles in place (positions and velocities). Uses ps.rho as the density.
+/// Returns the largest shift [m].
+Real apply_shifting_lind2012(const Kernel& kernel, const PairContext& ctx, ParticleStore& ps,
+                             const ShiftingParams& params);
+
+}  // namespace porosph

@@ -1,0 +1,1 @@
+#include "porosph/physics/viscosity.hpp"

@@ -1,0 +1,56 @@
+#pragma once
+// The pressure Poisson equation of the projection step (paper eq. 16; Shao & Lo 2003):
+//   div(grad p / rho)_i = b_i  on unknown particles,  p = 0 on free-surface particles.
+//
+// Assembled as A p = -b with A = -L, where L is the Shao & Lo Laplacian
+// (L p)_i = sum_j c_ij (p_i - p_j), c_ij <= 0 (operators/). With equal particle masses A is
+// symmetric positive (semi-)definite, an M-matrix, and is solved with preconditioned CG (or
+// BiCGSTAB) from Eigen, warm-started from the last pressure.
+//
+// Unknowns: fluid particles not on the free surface, and wall particles with at least one fluid
+// neighbour. Walls without fluid neighbours are left out of the system (they influence no fluid
+// particle). Wall rows use the same Laplacian with a source that makes the hydrostatic field
+// p = rho0 g.r + const an exact discrete solution on the wall (a Neumann condition
+// dp/dn = rho0 g.n built into the dummy layers, cf. Adami et al. 2012 eq. 27 for weakly
+// compressible SPH). If no row touches a Dirichlet particle (closed or fully periodic box) the
+// system is singular: the right-hand side is projected onto the range and the mean pressure set
+// to zero.
+
+#include <Eigen/Sparse>
+#include <cstdint>
+#include <vector>
+
+#include "porosph/core/options.hpp"
+#include "porosph/core/types.hpp"
+
+namespace porosph {
+
+struct PpeSystem {
+  std::vector<std::int32_t> row_of;          ///< particle slot -> row, -1 if not an unknown
+  std::vector<std::size_t> particle_of_row;  ///< row -> particle slot
+  Eigen::SparseMatrix<double, Eigen::RowMajor> A;
+  Eigen::VectorXd rhs;
+  bool singular = false;
+};
+
+struct PpeResult {
+  int iterations = 0;
+  Real residual = 0;  ///< relative residual |rhs - A p| / |rhs|
+  bool converged = false;
+};
+
+class PpeSolver {
+ public:
+  PpeSolver(PpeSolverKind kind, Real tolerance, int max_iterations)
+      : kind_(kind), tol_(tolerance), max_it_(max_iterations) {}
+
+  /// Solves sys in place of x (x: warm start in, solution out, one entry per row).
+  PpeResult solve(PpeSystem& sys, Eigen::VectorXd& x) const;
+
+ private:
+  PpeSolverKind kind_;
+  Real tol_;
+  int max_it_;
+};
+
+}  // namespace porosph

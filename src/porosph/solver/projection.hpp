@@ -1,0 +1,80 @@
+#pragma once
+// The projection ISPH time step of Shao & Lo (2003), the paper's scheme (METHOD.md §4):
+//   1. predictor  u* = u + dt (g + nu lap u - drag),  r* = r + dt u*          (eq. 13-15)
+//   2. density    rho* by summation at r*; free surface where rho* < thr n rho0
+//   3. PPE        div(grad p / rho) = (n rho0 - rho*) / (n rho0 dt^2)        (eq. 16)
+//   4. corrector  u = u* - dt grad p / rho*,  r = r_n + dt (u_n + u) / 2     (eq. 17-19)
+//   5. optional particle shifting (Lind et al. 2012)
+
+#include <Eigen/Core>
+
+#include "porosph/core/timer.hpp"
+#include "porosph/neighbors/cell_list.hpp"
+#include "porosph/operators/sph_operators.hpp"
+#include "porosph/particles/particle_store.hpp"
+#include "porosph/solver/ppe.hpp"
+#include "porosph/solver/solver_params.hpp"
+
+namespace porosph {
+
+/// What one step did, for the log and the time series.
+struct StepStats {
+  Real dt = 0;
+  int ppe_iterations = 0;
+  Real ppe_residual = 0;
+  bool ppe_singular = false;
+  std::size_t unknowns = 0;
+  std::size_t surface_particles = 0;
+  Real max_speed = 0;       ///< after the step [m/s]
+  Real max_div_u = 0;       ///< max |div u| over interior fluid particles after the step [1/s]
+  Real max_shift = 0;       ///< largest shifting displacement [m]
+};
+
+class ProjectionSolver {
+ public:
+  explicit ProjectionSolver(SolverParams params);
+
+  /// Advances ps by one adaptive step of at most dt_cap; returns what it did.
+  /// Throws InstabilityError.
+  StepStats step(ParticleStore& ps, Real dt_cap);
+
+  /// The time step the next call of step() will take.
+  [[nodiscard]] Real next_dt(const ParticleStore& ps) const;
+
+  [[nodiscard]] const SolverParams& params() const { return p_; }
+  [[nodiscard]] const PhaseTimers& timers() const { return timers_; }
+  [[nodiscard]] PhaseTimers& timers() { return timers_; }
+  [[nodiscard]] const Kernel& kernel() const { return kernel_; }
+
+  /// Neighbour list at the current positions (rebuilt; no reordering). For diagnostics, probes.
+  void refresh_neighbors(const ParticleStore& ps);
+  [[nodiscard]] PairContext pair_context(const ParticleStore& ps) const {
+    return PairContext{nl_, p_.periodicity, ps.r, kernel_support(kernel_)};
+  }
+
+ private:
+  void rebuild_neighbors(ParticleStore& ps);
+  /// The list is built with a skin; rebuilds it if a particle moved more than half the skin.
+  void ensure_neighbors_current(const ParticleStore& ps);
+  void predictor(ParticleStore& ps, Real dt);
+  void density_and_surface(ParticleStore& ps, StepStats& st);
+  void assemble_ppe(const ParticleStore& ps, Real dt);
+  void solve_ppe(ParticleStore& ps, StepStats& st);
+  void corrector(ParticleStore& ps, Real dt);
+  void diagnostics(ParticleStore& ps, StepStats& st);
+
+  SolverParams p_;
+  Kernel kernel_;
+  Real skin_;
+  CellGrid grid_;
+  NeighborList nl_;
+  PpeSolver ppe_solver_;
+  PpeSystem ppe_;
+  Eigen::VectorXd ppe_x_;
+  PhaseTimers timers_;
+  Real max_accel_ = 0;  ///< largest fluid acceleration of the last step, for the force limit
+  std::vector<VecD> accel_;
+  std::vector<VecD> r_at_build_;  ///< positions at the last neighbour-list build
+};
+
+}  // namespace porosph

@@ -1,0 +1,43 @@
+#pragma once
+// SolverParams: the immutable numerical parameters of a run, built once by app/ from a CaseSpec
+// and passed by const& to the numerics. No YAML, no defaults hidden here.
+
+#include <vector>
+
+#include "porosph/core/options.hpp"
+#include "porosph/kernels/kernel.hpp"
+#include "porosph/neighbors/periodicity.hpp"
+#include "porosph/physics/porous.hpp"
+
+namespace porosph {
+
+struct SolverParams {
+  Real rho0 = 1000.0;          ///< reference density of water [kg/m^3]
+  Real nu = 1.0e-6;            ///< kinematic viscosity [m^2/s]
+  VecD gravity{};              ///< body acceleration, slope already applied [m/s^2]
+  Real dx = 0.0;               ///< initial particle spacing [m]
+  Real h = 0.0;                ///< smoothing length [m]
+  KernelKind kernel = KernelKind::cubic_spline;
+  Real cfl = 0.2;
+  Real dt_max = 1.0e-3;        ///< [s]
+  Real dt_min = 1.0e-9;        ///< [s]
+  Real free_surface_threshold = 0.9;
+  PressureGradientKind pressure_gradient = PressureGradientKind::symmetric;
+  PpeSourceKind ppe_source = PpeSourceKind::density;
+  Real ppe_mixed_weight = 0.5;
+  PpeSolverKind ppe_solver = PpeSolverKind::cg_jacobi;
+  Real ppe_tolerance = 1.0e-6;
+  int ppe_max_iterations = 2000;
+  bool shifting = false;
+  Real shifting_coefficient = 2.0;
+  Periodicity periodicity;
+  std::vector<PorousZone> porous_zones;  ///< resistance parameters per zone id
+
+  [[nodiscard]] Real eta2() const { return 0.01 * h * h; }  ///< (0.1 h)^2, paper eq. 5-6
+  [[nodiscard]] Kernel make_kernel() const {
+    if (kernel == KernelKind::wendland_c2) return WendlandC2(h);
+    return CubicSpline(h);
+  }
+};
+
+}  // namespace porosph

@@ -1,0 +1,24 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Test data from ../shared/validation (beside the clone; never copied into the repository).
+get_filename_component(POROSPH_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
+set(POROSPH_SHARED_DIR "${POROSPH_SHARED_DIR}" CACHE PATH "The shared/ folder with validation data")
+
+# porosph_test(NAME FILE... [LABEL l]): one GoogleTest executable registered with ctest.
+function(porosph_test name)
+  cmake_parse_arguments(T "" "LABEL" "" ${ARGN})
+  add_executable(${name} ${T_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE porosph_app GTest::gtest_main porosph_warnings)
+  target_compile_definitions(${name} PRIVATE
+    POROSPH_SHARED_DIR="${POROSPH_SHARED_DIR}"
+    POROSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    POROSPH_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  if(NOT T_LABEL)
+    set(T_LABEL unit)
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_subdirectory(unit)
+add_subdirectory(validation)

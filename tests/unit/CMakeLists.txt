@@ -1,0 +1,10 @@
+porosph_test(test_kernels test_kernels.cpp)
+porosph_test(test_neighbors test_neighbors.cpp)
+porosph_test(test_ppe test_ppe.cpp)
+porosph_test(test_case_loader test_case_loader.cpp)
+porosph_test(test_output test_output.cpp)
+# Reads the VTK files that test_output wrote back with VTK's own XML readers (python3-vtk9).
+add_test(NAME vtk_readback
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/python/check_vtk_readback.py
+                 $<TARGET_FILE:porosph> ${CMAKE_CURRENT_BINARY_DIR}/vtk_readback)
+set_tests_properties(vtk_readback PROPERTIES LABELS unit)

@@ -1,0 +1,1 @@
+porosph_test(test_hydrostatic test_hydrostatic.cpp LABEL physics)

@@ -22,3 +22,5 @@ endfunction()
 
 add_subdirectory(unit)
 add_subdirectory(validation)
+add_test(NAME post_tools COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/python/test_post_tools.py)
+set_tests_properties(post_tools PROPERTIES LABELS unit)

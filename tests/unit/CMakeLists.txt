@@ -1,5 +1,6 @@
 porosph_test(test_kernels test_kernels.cpp)
 porosph_test(test_neighbors test_neighbors.cpp)
+porosph_test(test_particles test_particles.cpp)
 porosph_test(test_ppe test_ppe.cpp)
 porosph_test(test_case_loader test_case_loader.cpp)
 porosph_test(test_output test_output.cpp)

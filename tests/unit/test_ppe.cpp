@@ -1,1 +1,131 @@
+// The pressure Poisson equation on a lattice with a manufactured pressure field: the solved
+// field must be within 2 % of it (METHOD.md §4; issue 2 item 8).
+
 #include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "porosph/solver/ppe.hpp"
+
+namespace porosph {
+namespace {
+
+struct Lattice {
+  ParticleStore ps;
+  Periodicity per;
+};
+
+/// Unit square of fluid at spacing dx, surrounded by `ring` layers of Dirichlet particles
+/// (fluid particles flagged as surface) that hold the exact pressure.
+template <class P>
+Lattice make_lattice(Real dx, int ring, Real rho0, P&& p_exact) {
+  Lattice L;
+  L.per.lo = VecD{{-1.0, -1.0}};
+  L.per.hi = VecD{{2.0, 2.0}};
+  const int n = static_cast<int>(std::lround(1.0 / dx));
+  std::int64_t id = 0;
+  for (int j = -ring; j < n + ring; ++j) {
+    for (int i = -ring; i < n + ring; ++i) {
+      const VecD x{{(i + 0.5) * dx, (j + 0.5) * dx}};
+      L.ps.push_back(x, VecD{}, rho0 * dx * dx, ParticleKind::fluid, id++);
+      const std::size_t k = L.ps.size() - 1;
+      L.ps.rho[k] = rho0;
+      const bool boundary = i < 0 || j < 0 || i >= n || j >= n;
+      L.ps.surface[k] = boundary ? 1 : 0;
+      L.ps.p[k] = boundary ? p_exact(x) : 0.0;
+    }
+  }
+  return L;
+}
+
+struct ManufacturedCase {
+  KernelKind kernel;
+  PpeSolverKind solver;
+};
+
+class PpeManufactured : public ::testing::TestWithParam<ManufacturedCase> {};
+
+TEST_P(PpeManufactured, SolvesToTheManufacturedPressure) {
+  const Real dx = 0.02, h = 1.3 * dx, rho0 = 1000.0;
+  // p = 1000 (sin(pi x) sin(pi y) + x^2 + 1): smooth, non-symmetric, non-zero on the boundary.
+  auto p_exact = [](const VecD& x) {
+    return 1000.0 * (std::sin(kPi * x[0]) * std::sin(kPi * x[1]) + x[0] * x[0] + 1.0);
+  };
+  auto lap_exact = [](const VecD& x) {
+    return 1000.0 * (-2.0 * kPi * kPi * std::sin(kPi * x[0]) * std::sin(kPi * x[1]) + 2.0);
+  };
+  Lattice L = make_lattice(dx, 3, rho0, p_exact);
+  const Kernel kernel = GetParam().kernel == KernelKind::cubic_spline ? Kernel(CubicSpline(h))
+                                                                       : Kernel(WendlandC2(h));
+  CellGrid grid(L.per, 2 * h);
+  NeighborList nl;
+  nl.build(grid, L.per, L.ps.r, 2 * h);
+  const PairContext ctx{nl, L.per, L.ps.r, 2 * h};
+  std::vector<Real> source(L.ps.size());
+  for (std::size_t i = 0; i < L.ps.size(); ++i) source[i] = lap_exact(L.ps.r[i]) / rho0;
+
+  PpeSystem sys;
+  assemble_ppe_system(PpeAssembly{L.ps, ctx, kernel, 0.01 * h * h, source}, sys);
+  ASSERT_EQ(sys.A.rows(), 50 * 50);
+  EXPECT_FALSE(sys.singular);
+  // Symmetric with equal masses.
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> At = sys.A.transpose();
+  EXPECT_LT((sys.A - At).norm(), 1e-12 * sys.A.norm());
+
+  Eigen::VectorXd x;
+  const PpeResult res = PpeSolver(GetParam().solver, 1e-10, 5000).solve(sys, x);
+  ASSERT_TRUE(res.converged);
+  Real max_err = 0, max_p = 0;
+  for (std::size_t r = 0; r < sys.particle_of_row.size(); ++r) {
+    const VecD& pos = L.ps.r[sys.particle_of_row[r]];
+    max_err = std::max(max_err, std::abs(x[static_cast<Eigen::Index>(r)] - p_exact(pos)));
+    max_p = std::max(max_p, std::abs(p_exact(pos)));
+  }
+  EXPECT_LT(max_err, 0.02 * max_p) << "max error " << max_err << " of max |p| " << max_p;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    KernelsAndSolvers, PpeManufactured,
+    ::testing::Values(ManufacturedCase{KernelKind::cubic_spline, PpeSolverKind::cg_jacobi},
+                      ManufacturedCase{KernelKind::cubic_spline, PpeSolverKind::bicgstab_jacobi},
+                      ManufacturedCase{KernelKind::wendland_c2, PpeSolverKind::cg_jacobi}));
+
+TEST(PpeSystem, FullyPeriodicSystemIsSingularAndSolvedUpToTheGauge) {
+  const Real dx = 0.025, h = 1.3 * dx, rho0 = 1000.0;
+  ParticleStore ps;
+  const int n = 40;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      ps.push_back(VecD{{(i + 0.5) * dx, (j + 0.5) * dx}}, VecD{}, rho0 * dx * dx,
+                   ParticleKind::fluid, j * n + i);
+      ps.rho.back() = rho0;
+    }
+  Periodicity per{VecD{{0, 0}}, VecD{{1, 1}}, {true, true}};
+  CellGrid grid(per, 2 * h);
+  NeighborList nl;
+  nl.build(grid, per, ps.r, 2 * h);
+  const PairContext ctx{nl, per, ps.r, 2 * h};
+  // Manufactured periodic field p = cos(2 pi x) cos(2 pi y), Laplacian -8 pi^2 p.
+  std::vector<Real> source(ps.size());
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    source[i] = -8 * kPi * kPi * std::cos(2 * kPi * ps.r[i][0]) * std::cos(2 * kPi * ps.r[i][1]) /
+                rho0;
+  PpeSystem sys;
+  const Kernel kernel = CubicSpline(h);
+  assemble_ppe_system(PpeAssembly{ps, ctx, kernel, 0.01 * h * h, source}, sys);
+  EXPECT_TRUE(sys.singular);
+  Eigen::VectorXd x;
+  ASSERT_TRUE(PpeSolver(PpeSolverKind::cg_jacobi, 1e-10, 5000).solve(sys, x).converged);
+  // Gauge: the smallest pressure is zero; compare the shape with the mean removed.
+  EXPECT_NEAR(x.minCoeff(), 0.0, 1e-12);
+  const Real mean = x.mean();
+  Real max_err = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    max_err = std::max(max_err, std::abs(x[static_cast<Eigen::Index>(i)] - mean -
+                                         std::cos(2 * kPi * ps.r[i][0]) *
+                                             std::cos(2 * kPi * ps.r[i][1])));
+  EXPECT_LT(max_err, 0.02);
+}
+
+}  // namespace
+}  // namespace porosph

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace porosph {
 
@@ -62,23 +63,72 @@ std::vector<Vec2> fill_shape(const Shape& s, Real spacing) {
   return pts;
 }
 
-std::vector<Vec2> wall_positions(const WallRegionSpec& w, Real dx, int layers) {
-  if (w.kind == WallKind::solid) return fill_shape(w.shape, dx);
+namespace {
+
+Vec2 unit(const Vec2& v) {
+  const Real n = norm(v);
+  return n > 0 ? v / n : Vec2{};
+}
+
+/// Outward normal of the edge of a shape nearest to p.
+Vec2 nearest_face_normal(const Shape& s, const Vec2& p) {
+  std::vector<Vec2> v;
+  if (const auto* b = std::get_if<BoxShape>(&s)) {
+    v = {b->lo, Vec2{{b->hi[0], b->lo[1]}}, b->hi, Vec2{{b->lo[0], b->hi[1]}}};
+  } else {
+    v = std::get<PolygonShape>(s).vertices;
+  }
+  // Orientation: positive signed area means counter-clockwise, outward normal = (dy, -dx).
+  Real area2 = 0;
+  for (std::size_t i = 0, j = v.size() - 1; i < v.size(); j = i++)
+    area2 += v[j][0] * v[i][1] - v[i][0] * v[j][1];
+  const Real orient = area2 >= 0 ? 1.0 : -1.0;
+  Real best = std::numeric_limits<Real>::max();
+  Vec2 normal{};
+  for (std::size_t i = 0, j = v.size() - 1; i < v.size(); j = i++) {
+    const Vec2 e = v[i] - v[j];
+    const Real len2 = norm2(e);
+    if (len2 == 0) continue;
+    const Real t = std::clamp(dot(p - v[j], e) / len2, 0.0, 1.0);
+    const Real d = norm(p - (v[j] + t * e));
+    if (d < best - 1e-12) {
+      best = d;
+      normal = unit(Vec2{{orient * e[1], -orient * e[0]}});
+    }
+  }
+  return normal;
+}
+
+}  // namespace
+
+std::vector<WallPoint> wall_particles(const WallRegionSpec& w, Real dx, int layers) {
+  std::vector<WallPoint> out;
+  if (w.kind == WallKind::solid) {
+    for (const auto& x : fill_shape(w.shape, dx)) out.push_back({x, nearest_face_normal(w.shape, x)});
+    return out;
+  }
   const BoxShape in = std::get<BoxShape>(w.shape);
   const Real t = dx * layers;
   const Real xl = in.lo[0] - (w.left ? t : 0.0);
   const Real xr = in.hi[0] + (w.right ? t : 0.0);
-  std::vector<BoxShape> boxes;
-  if (w.bottom) boxes.push_back({{{xl, in.lo[1] - t}}, {{xr, in.lo[1]}}});
-  if (w.top) boxes.push_back({{{xl, in.hi[1]}}, {{xr, in.hi[1] + t}}});
-  if (w.left) boxes.push_back({{{in.lo[0] - t, in.lo[1]}}, {{in.lo[0], in.hi[1]}}});
-  if (w.right) boxes.push_back({{{in.hi[0], in.lo[1]}}, {{in.hi[0] + t, in.hi[1]}}});
-  std::vector<Vec2> pts;
-  for (const auto& b : boxes) {
-    const auto part = fill_shape(b, dx);
-    pts.insert(pts.end(), part.begin(), part.end());
+  struct Part {
+    BoxShape box;
+    bool horizontal;  // bottom/top: normal from y, corners from x too
+    Real ny;
+  };
+  std::vector<Part> parts;
+  if (w.bottom) parts.push_back({{{{xl, in.lo[1] - t}}, {{xr, in.lo[1]}}}, true, 1.0});
+  if (w.top) parts.push_back({{{{xl, in.hi[1]}}, {{xr, in.hi[1] + t}}}, true, -1.0});
+  if (w.left) parts.push_back({{{{in.lo[0] - t, in.lo[1]}}, {{in.lo[0], in.hi[1]}}}, false, 0.0});
+  if (w.right) parts.push_back({{{{in.hi[0], in.lo[1]}}, {{in.hi[0] + t, in.hi[1]}}}, false, 0.0});
+  for (const auto& part : parts) {
+    for (const auto& x : fill_shape(part.box, dx)) {
+      // x-component: into the tank where the particle lies left or right of the inner box.
+      const Real nx = x[0] < in.lo[0] ? 1.0 : (x[0] > in.hi[0] ? -1.0 : 0.0);
+      out.push_back({x, unit(Vec2{{nx, part.horizontal ? part.ny : 0.0}})});
+    }
   }
-  return pts;
+  return out;
 }
 
 Vec2 tilted_gravity(const Vec2& g, Real slope) {

@@ -16,9 +16,17 @@ namespace porosph {
 /// Lattice points lo + (i + 1/2, j + 1/2) spacing inside the shape, lo its lower bound.
 [[nodiscard]] std::vector<Vec2> fill_shape(const Shape& s, Real spacing);
 
-/// Wall particle positions of a walls[] entry: a filled solid region, or the layers of a tank
-/// laid outside its inner rectangle on the chosen sides.
-[[nodiscard]] std::vector<Vec2> wall_positions(const WallRegionSpec& w, Real dx, int layers);
+/// A wall particle: its position and the unit normal of the wall face it belongs to, pointing
+/// out of the solid (into the fluid side).
+struct WallPoint {
+  Vec2 x;
+  Vec2 normal;
+};
+
+/// Wall particles of a walls[] entry: a filled solid region (normal of the nearest face), or the
+/// layers of a tank laid outside its inner rectangle on the chosen sides (normal toward the
+/// inside of the tank; corner blocks get the diagonal).
+[[nodiscard]] std::vector<WallPoint> wall_particles(const WallRegionSpec& w, Real dx, int layers);
 
 /// Gravity rotated toward +x by the channel slope angle atan(S).
 [[nodiscard]] Vec2 tilted_gravity(const Vec2& g, Real slope);

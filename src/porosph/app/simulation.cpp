@@ -82,6 +82,8 @@ SolverParams solver_params_from_case(const CaseSpec& spec) {
   p.ppe_solver = nm.ppe.solver;
   p.ppe_tolerance = nm.ppe.tolerance;
   p.ppe_max_iterations = nm.ppe.max_iterations;
+  p.damping_duration = nm.damping.duration;
+  p.damping_timescale = nm.damping.timescale;
   p.shifting = nm.shifting.enabled;
   p.shifting_coefficient = nm.shifting.coefficient;
   p.periodicity.lo = spec.domain.lo;
@@ -111,11 +113,14 @@ ParticleStore particles_from_case(const CaseSpec& spec) {
 
   for (std::size_t w = 0; w < spec.walls.size(); ++w) {
     const auto& ws = spec.walls[w];
-    const auto pts = wall_positions(ws, dx, spec.numerics.wall_layers);
+    const auto pts = wall_particles(ws, dx, spec.numerics.wall_layers);
     if (pts.empty())
       throw InputError(fmt::format("{}: region holds no wall particle at dx = {:.6g}",
                                    where(spec, ws.where), dx));
-    for (const auto& x : pts) add(x, VecD{}, ParticleKind::wall, ws.where.path, ws.where);
+    for (const auto& wp : pts) {
+      add(wp.x, VecD{}, ParticleKind::wall, ws.where.path, ws.where);
+      ps.normal.back() = wp.normal;
+    }
   }
   for (std::size_t f = 0; f < spec.fluid.size(); ++f) {
     const auto& fs = spec.fluid[f];
@@ -137,7 +142,7 @@ Simulation::Simulation(const CaseSpec& spec)
     : spec_(spec), ps_(particles_from_case(spec)), solver_(solver_params_from_case(spec)) {}
 
 StepStats Simulation::step(Real dt_cap) {
-  StepStats st = solver_.step(ps_, dt_cap);
+  StepStats st = solver_.step(ps_, dt_cap, time_);
   time_ += st.dt;
   ++steps_;
   return st;

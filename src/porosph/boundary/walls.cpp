@@ -1,5 +1,7 @@
 #include "porosph/boundary/walls.hpp"
 
+#include <algorithm>
+
 namespace porosph {
 
 void extrapolate_wall_velocity(const Kernel& kernel, const PairContext& ctx, ParticleStore& ps) {
@@ -16,6 +18,27 @@ void extrapolate_wall_velocity(const Kernel& kernel, const PairContext& ctx, Par
       });
       ps.u_wall[i] = wsum > 0 ? -(sum / wsum) : VecD{};
     });
+  });
+}
+
+void extrapolate_wall_pressure(const Kernel& kernel, const PairContext& ctx, ParticleStore& ps,
+                               Real rho0, const VecD& gravity) {
+  std::vector<Real> p_wall(ps.size(), 0.0);
+  visit_kernel(kernel, [&](const auto& k) {
+    for_each_particle(ps.size(), [&](std::size_t i) {
+      if (ps.kind[i] != ParticleKind::wall) return;
+      Real sum = 0, wsum = 0;
+      for_each_neighbor(ctx, i, [&](std::size_t j, const VecD& r_ij, Real r) {
+        if (ps.kind[j] != ParticleKind::fluid) return;
+        const Real w = k.W(r);
+        sum += w * (ps.p[j] + rho0 * dot(gravity, r_ij));
+        wsum += w;
+      });
+      p_wall[i] = wsum > 0 ? std::max(0.0, sum / wsum) : 0.0;
+    });
+  });
+  for_each_particle(ps.size(), [&](std::size_t i) {
+    if (ps.kind[i] == ParticleKind::wall) ps.p[i] = p_wall[i];
   });
 }
 

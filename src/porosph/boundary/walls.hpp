@@ -15,4 +15,14 @@ namespace porosph {
 /// Fills ps.u_wall for every wall particle from the fluid velocities at the current positions.
 void extrapolate_wall_velocity(const Kernel& kernel, const PairContext& ctx, ParticleStore& ps);
 
+/// Replaces the pressure of every wall particle by the fluid pressure extrapolated to it with
+/// the hydrostatic correction, Adami, Hu & Adams (2012) eq. 27 for a wall at rest:
+///   p_w = sum_f (p_f + rho0 g . (r_w - r_f)) W_wf / sum_f W_wf,   clamped at p_w >= 0.
+/// The PPE solution on the wall particles carries the no-penetration jump; the corrector needs
+/// instead a pressure that continues the fluid's smoothly into the wall (no kink at the wall, so
+/// the gradient at the first fluid rows is that of the fluid). Negative values, which occur on
+/// wall particles above the free surface, would pull fluid onto the wall and are clamped.
+void extrapolate_wall_pressure(const Kernel& kernel, const PairContext& ctx, ParticleStore& ps,
+                               Real rho0, const VecD& gravity);
+
 }  // namespace porosph

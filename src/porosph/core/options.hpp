@@ -6,8 +6,10 @@ namespace porosph {
 
 enum class KernelKind { cubic_spline, wendland_c2 };
 /// Pressure gradient in the corrector: symmetric (Shao & Lo 2003, the paper's eq. 3, momentum
-/// conserving) or difference (zero-order consistent, Lind et al. 2012).
-enum class PressureGradientKind { symmetric, difference };
+/// conserving), difference (zero-order consistent, Lind et al. 2012), or corrected: the
+/// difference form with the kernel-gradient renormalisation of Bonet & Lok (1999), exact for
+/// linear fields also where the support is truncated (free surface, walls).
+enum class PressureGradientKind { symmetric, difference, corrected };
 /// PPE source: density invariant (Shao & Lo 2003, the paper's eq. 16), velocity divergence
 /// (Cummins & Rudman 1999), or a weighted mix of both (after Khayyer et al. 2008).
 enum class PpeSourceKind { density, divergence, mixed };

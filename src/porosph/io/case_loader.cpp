@@ -335,9 +335,10 @@ using Choices = std::array<Choice<E>, N>;
 constexpr Choices<KernelKind, 2> kernel_choices() {
   return {{{"cubic_spline", KernelKind::cubic_spline}, {"wendland_c2", KernelKind::wendland_c2}}};
 }
-constexpr Choices<PressureGradientKind, 2> gradient_choices() {
+constexpr Choices<PressureGradientKind, 3> gradient_choices() {
   return {{{"symmetric", PressureGradientKind::symmetric},
-           {"difference", PressureGradientKind::difference}}};
+           {"difference", PressureGradientKind::difference},
+           {"corrected", PressureGradientKind::corrected}}};
 }
 constexpr Choices<PpeSourceKind, 3> source_choices() {
   return {{{"density", PpeSourceKind::density},
@@ -499,6 +500,13 @@ ShiftingSpec read_shifting(const MapReader& m) {
   return s;
 }
 
+DampingSpec read_damping(const MapReader& m) {
+  DampingSpec d;
+  d.duration = m.get("duration", d.duration);
+  d.timescale = m.get("timescale", d.timescale);
+  return d;
+}
+
 NumericsSpec read_numerics(const MapReader& m) {
   NumericsSpec n;
   n.dx = m.required<Real>("dx");
@@ -521,6 +529,7 @@ NumericsSpec read_numerics(const MapReader& m) {
       read_choice(m, "pressure_gradient", gradient_choices(), n.pressure_gradient);
   n.ppe = read_ppe(m.map("ppe"));
   n.shifting = read_shifting(m.map("shifting"));
+  n.damping = read_damping(m.map("damping"));
   return n;
 }
 
@@ -842,12 +851,14 @@ std::string numerics_yaml(const NumericsSpec& n) {
       "  dt_min: {}\n  free_surface_threshold: {}\n  wall_layers: {}\n  pressure_gradient: {}\n"
       "  ppe:\n    source: {}\n    mixed_weight: {}\n    solver: {}\n    tolerance: {}\n"
       "    max_iterations: {}\n"
-      "  shifting:\n    enabled: {}\n    coefficient: {}\n",
+      "  shifting:\n    enabled: {}\n    coefficient: {}\n"
+      "  damping:\n    duration: {}\n    timescale: {}\n",
       num(n.dx), num(n.h_over_dx), name_of(kernel_choices(), n.kernel), num(n.cfl), num(n.dt_max),
       num(n.dt_min), num(n.free_surface_threshold), n.wall_layers,
       name_of(gradient_choices(), n.pressure_gradient), name_of(source_choices(), n.ppe.source),
       num(n.ppe.mixed_weight), name_of(solver_choices(), n.ppe.solver), num(n.ppe.tolerance),
-      n.ppe.max_iterations, bool_text(n.shifting.enabled), num(n.shifting.coefficient));
+      n.ppe.max_iterations, bool_text(n.shifting.enabled), num(n.shifting.coefficient),
+      num(n.damping.duration), num(n.damping.timescale));
 }
 
 std::string tail_yaml(const CaseSpec& s) {

@@ -120,6 +120,13 @@ struct ShiftingSpec {
   Real coefficient = 2.0;    ///< A in D = A h |u|_max dt
 };
 
+/// numerics.damping: velocity damping during an initial settling phase (a still start from a
+/// lattice; after DualSPHysics' and SPHinXsys' initial relaxation).
+struct DampingSpec {
+  Real duration = 0.0;    ///< damping acts for t < duration [s]; 0: off
+  Real timescale = 0.02;  ///< u relaxes to 0 as exp(-t / timescale) while active [s]
+};
+
 /// numerics
 struct NumericsSpec {
   Real dx = 0.0;                    ///< initial particle spacing [m] (required)
@@ -133,6 +140,7 @@ struct NumericsSpec {
   PressureGradientKind pressure_gradient = PressureGradientKind::symmetric;
   PpeSpec ppe;
   ShiftingSpec shifting;
+  DampingSpec damping;
 };
 
 /// output

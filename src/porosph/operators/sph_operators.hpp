@@ -65,6 +65,26 @@ inline VecD grad_p_difference_pair(Real V_j, Real p_i, Real p_j, Real F, const V
   return (V_j * (p_j - p_i) * F) * r_ij;
 }
 
+/// A symmetric 2x2 matrix, for the kernel-gradient renormalisation.
+struct SymMat2 {
+  Real xx = 0, xy = 0, yy = 0;
+  [[nodiscard]] Real det() const { return xx * yy - xy * xy; }
+  /// M^-1 v (caller checks det() first).
+  [[nodiscard]] VecD solve(const VecD& v) const {
+    const Real d = det();
+    return VecD{{(yy * v[0] - xy * v[1]) / d, (xx * v[1] - xy * v[0]) / d}};
+  }
+};
+
+/// Pair term of the renormalisation matrix of Bonet & Lok (1999):
+/// M_i = -sum_j V_j F(r_ij) r_ij (x) r_ij, so that M_i^-1 sum_j V_j (f_j - f_i) grad_i W_ij is
+/// exact for linear f. M_i = I in the interior of a regular lattice.
+inline void add_renormalisation_pair(SymMat2& M, Real V_j, Real F, const VecD& r_ij) {
+  M.xx -= V_j * F * r_ij[0] * r_ij[0];
+  M.xy -= V_j * F * r_ij[0] * r_ij[1];
+  M.yy -= V_j * F * r_ij[1] * r_ij[1];
+}
+
 /// Pair term of the velocity divergence, (div u)_i = -(1/rho_i) sum_j m_j u_ij . grad_i W_ij.
 inline Real divergence_pair(Real m_j, const VecD& u_ij, Real F, const VecD& r_ij) {
   return -m_j * F * dot(u_ij, r_ij);

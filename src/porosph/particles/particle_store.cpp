@@ -15,6 +15,8 @@ void ParticleStore::push_back(const VecD& pos, const VecD& vel, Real mass, Parti
   id.push_back(pid);
   n.push_back(porosity);
   zone.push_back(zone_id);
+  normal.push_back(VecD{});
+  grad_p.push_back(VecD{});
   rho.push_back(0.0);
   r0.push_back(pos);
   u0.push_back(vel);
@@ -41,6 +43,8 @@ void ParticleStore::permute(const std::vector<std::size_t>& order) {
     apply_order(r0, order, t);
     apply_order(u0, order, t);
     apply_order(u_wall, order, t);
+    apply_order(normal, order, t);
+    apply_order(grad_p, order, t);
   }
   {
     std::vector<Real> t;

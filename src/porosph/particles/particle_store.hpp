@@ -28,6 +28,8 @@ struct ParticleStore {
   std::vector<std::int64_t> id;     ///< persistent identifier, unique, stable across reorders
   std::vector<Real> n;              ///< porosity n(x) at the particle [-]; 1 in clear water
   std::vector<std::int32_t> zone;   ///< porous zone index, -1 in clear water
+  std::vector<VecD> normal;         ///< walls: unit normal pointing into the fluid [-]; 0 on fluid
+  std::vector<VecD> grad_p;         ///< pressure gradient of the last corrector [Pa/m] (fluid)
 
   // --- per-step work fields (recomputed every step) ----------------------------------------
   std::vector<Real> rho;            ///< summation density at the predicted positions [kg/m^3]

@@ -1,6 +1,7 @@
 #include "porosph/solver/ppe.hpp"
 
 #include <Eigen/IterativeLinearSolvers>
+#include <algorithm>
 
 namespace porosph {
 
@@ -40,8 +41,104 @@ PpeResult PpeSolver::solve(PpeSystem& sys, Eigen::VectorXd& x) const {
     Eigen::ConjugateGradient<Mat, Eigen::Lower | Eigen::Upper, Eigen::DiagonalPreconditioner<double>> s;
     res = run_solver(s, sys, x, tol_, max_it_);
   }
-  if (sys.singular) x.array() -= x.mean();
+  if (sys.singular) x.array() -= x.minCoeff();
   return res;
+}
+
+}  // namespace porosph
+
+namespace porosph {
+
+namespace {
+
+/// Unknowns: interior fluid particles, and wall particles with a fluid neighbour.
+std::vector<std::uint8_t> find_unknowns(const PpeAssembly& in) {
+  const ParticleStore& ps = in.ps;
+  std::vector<std::uint8_t> unknown(ps.size(), 0);
+  for_each_particle(ps.size(), [&](std::size_t i) {
+    if (ps.kind[i] == ParticleKind::fluid) {
+      unknown[i] = ps.surface[i] ? 0 : 1;
+      return;
+    }
+    bool touches_fluid = false;
+    for_each_neighbor(in.ctx, i, [&](std::size_t j, const VecD&, Real) {
+      touches_fluid = touches_fluid || ps.kind[j] == ParticleKind::fluid;
+    });
+    unknown[i] = touches_fluid ? 1 : 0;
+  });
+  return unknown;
+}
+
+void number_rows(const std::vector<std::uint8_t>& unknown, PpeSystem& sys) {
+  sys.row_of.assign(unknown.size(), -1);
+  sys.particle_of_row.clear();
+  for (std::size_t i = 0; i < unknown.size(); ++i) {
+    if (!unknown[i]) continue;
+    sys.row_of[i] = static_cast<std::int32_t>(sys.particle_of_row.size());
+    sys.particle_of_row.push_back(i);
+  }
+}
+
+}  // namespace
+
+void assemble_ppe_system(const PpeAssembly& in, PpeSystem& sys) {
+  const ParticleStore& ps = in.ps;
+  const std::vector<std::uint8_t> unknown = find_unknowns(in);
+  number_rows(unknown, sys);
+  const std::size_t rows = sys.particle_of_row.size();
+
+  // A neighbour takes part if it is an unknown or a Dirichlet (free-surface fluid) particle;
+  // walls without fluid neighbours are left out.
+  auto takes_part = [&](std::size_t j) { return unknown[j] || ps.kind[j] == ParticleKind::fluid; };
+
+  std::vector<Eigen::Index> start(rows + 1, 0);
+  for_each_particle(rows, [&](std::size_t row) {
+    Eigen::Index c = 1;
+    for_each_neighbor(in.ctx, sys.particle_of_row[row],
+                      [&](std::size_t j, const VecD&, Real) { c += unknown[j]; });
+    start[row + 1] = c;
+  });
+  for (std::size_t r = 1; r <= rows; ++r) start[r] += start[r - 1];
+
+  auto& A = sys.A;
+  const auto n_rows = static_cast<Eigen::Index>(rows);
+  A.resize(n_rows, n_rows);
+  A.resizeNonZeros(start.back());
+  std::copy(start.begin(), start.end(), A.outerIndexPtr());
+  sys.rhs.resize(n_rows);
+  std::vector<std::uint8_t> has_dirichlet(rows, 0);
+
+  visit_kernel(in.kernel, [&](const auto& k) {
+    for_each_particle(rows, [&](std::size_t row) {
+      const std::size_t i = sys.particle_of_row[row];
+      std::vector<std::pair<int, double>> entries;
+      entries.reserve(static_cast<std::size_t>(start[row + 1] - start[row]));
+      Real diag = 0, rhs = -in.source[i];
+      for_each_neighbor(in.ctx, i, [&](std::size_t j, const VecD&, Real r) {
+        if (!takes_part(j)) return;
+        const Real c =
+            ppe_laplacian_shao_lo2003_coeff(ps.m[j], ps.rho[i], ps.rho[j], k.F(r), r * r, in.eta2);
+        diag -= c;
+        if (unknown[j]) {
+          entries.emplace_back(sys.row_of[j], c);
+        } else {
+          rhs -= c * ps.p[j];
+          has_dirichlet[row] = 1;
+        }
+      });
+      entries.emplace_back(static_cast<int>(row), diag);
+      std::sort(entries.begin(), entries.end());
+      auto* cols = A.innerIndexPtr() + start[row];
+      auto* vals = A.valuePtr() + start[row];
+      for (std::size_t e = 0; e < entries.size(); ++e) {
+        cols[e] = entries[e].first;
+        vals[e] = entries[e].second;
+      }
+      sys.rhs[static_cast<Eigen::Index>(row)] = rhs;
+    });
+  });
+  sys.singular =
+      rows > 0 && std::none_of(has_dirichlet.begin(), has_dirichlet.end(), [](auto v) { return v; });
 }
 
 }  // namespace porosph

@@ -9,12 +9,11 @@
 //
 // Unknowns: fluid particles not on the free surface, and wall particles with at least one fluid
 // neighbour. Walls without fluid neighbours are left out of the system (they influence no fluid
-// particle). Wall rows use the same Laplacian with a source that makes the hydrostatic field
-// p = rho0 g.r + const an exact discrete solution on the wall (a Neumann condition
-// dp/dn = rho0 g.n built into the dummy layers, cf. Adami et al. 2012 eq. 27 for weakly
-// compressible SPH). If no row touches a Dirichlet particle (closed or fully periodic box) the
-// system is singular: the right-hand side is projected onto the range and the mean pressure set
-// to zero.
+// particle). Wall rows use the same Laplacian with their own source (see projection.cpp). If no
+// row touches a Dirichlet particle (closed or fully periodic box) the system is singular: the
+// right-hand side is projected onto the range and the gauge fixed by setting the smallest
+// pressure to zero (a non-negative field keeps the symmetric gradient repulsive; a closed tank
+// then has p = 0 at its top, as if vented there).
 
 #include <Eigen/Sparse>
 #include <cstdint>
@@ -22,6 +21,9 @@
 
 #include "porosph/core/options.hpp"
 #include "porosph/core/types.hpp"
+#include "porosph/kernels/kernel.hpp"
+#include "porosph/operators/sph_operators.hpp"
+#include "porosph/particles/particle_store.hpp"
 
 namespace porosph {
 
@@ -32,6 +34,19 @@ struct PpeSystem {
   Eigen::VectorXd rhs;
   bool singular = false;
 };
+
+/// What the assembly reads. Densities ps.rho and the free-surface flags ps.surface must be
+/// current; ps.p holds the Dirichlet values of free-surface particles (0 in the solver).
+struct PpeAssembly {
+  const ParticleStore& ps;
+  const PairContext& ctx;
+  const Kernel& kernel;
+  Real eta2;                        ///< (0.1 h)^2
+  const std::vector<Real>& source;  ///< b_i of div(grad p / rho)_i = b_i per particle
+};
+
+/// Builds the system A p = rhs (A = -L) for the unknowns described above.
+void assemble_ppe_system(const PpeAssembly& in, PpeSystem& sys);
 
 struct PpeResult {
   int iterations = 0;

@@ -33,6 +33,47 @@ VecD semi_implicit_drag(const VecD& v, const VecD& f, Real dt, Real a, Real b) {
   return (v + dt * f) / (1.0 + dt * (a + b * norm(v)));
 }
 
+/// Velocity divergence (div u)_i with walls at rest, at the current positions. Across a
+/// fluid-wall pair only the velocity normal to the wall counts (no penetration; sliding along a
+/// wall is no source of divergence).
+template <class K>
+Real divergence_at(const K& k, const PairContext& ctx, const ParticleStore& ps, std::size_t i) {
+  const bool wall_i = ps.kind[i] == ParticleKind::wall;
+  Real div = 0;
+  for_each_neighbor(ctx, i, [&](std::size_t j, const VecD& r_ij, Real r) {
+    const bool wall_j = ps.kind[j] == ParticleKind::wall;
+    if (wall_i && wall_j) return;
+    VecD u_ij;
+    if (wall_j) {
+      u_ij = dot(ps.u[i], ps.normal[j]) * ps.normal[j];
+    } else if (wall_i) {
+      u_ij = -dot(ps.u[j], ps.normal[i]) * ps.normal[i];
+    } else {
+      u_ij = ps.u[i] - ps.u[j];
+    }
+    div += divergence_pair(ps.m[j], u_ij, k.F(r), r_ij);
+  });
+  return div / ps.rho[i];
+}
+
+/// Right-hand side b_i of div(grad p / rho)_i = b_i.
+/// Fluid: the density-invariant source of Shao & Lo (2003), paper eq. 16,
+/// (n rho0 - rho*) / (n rho0 dt^2); the divergence source of Cummins & Rudman (1999),
+/// div u* / dt; or their weighted mix.
+/// Wall: div u* / dt with the wall at rest. The no-penetration jump of u* across the wall is
+/// shared by the fluid and the wall particles of each pair; without the wall half the
+/// projection would remove only half of the normal velocity (docs/decisions/0001-walls.md).
+template <class K>
+Real ppe_source_term(const K& k, const PairContext& ctx, const ParticleStore& ps, std::size_t i,
+                     Real dt, Real rho0, PpeSourceKind kind, Real weight) {
+  if (ps.kind[i] == ParticleKind::wall || kind == PpeSourceKind::divergence)
+    return divergence_at(k, ctx, ps, i) / dt;
+  const Real rho_ref = ps.n[i] * rho0;
+  const Real b_density = (rho_ref - ps.rho[i]) / (rho_ref * dt * dt);
+  if (kind == PpeSourceKind::density) return b_density;
+  return weight * b_density + (1.0 - weight) * divergence_at(k, ctx, ps, i) / dt;
+}
+
 }  // namespace
 
 ProjectionSolver::ProjectionSolver(SolverParams params)
@@ -107,116 +148,22 @@ void ProjectionSolver::density_and_surface(ParticleStore& ps, StepStats& st) {
     });
   });
   st.surface_particles = mark_free_surface(ps, p_.rho0, p_.free_surface_threshold);
-  if (std::getenv("FS_DIVR")) {
-    const double thr = std::atof(std::getenv("FS_DIVR"));
-    visit_kernel(kernel_, [&](const auto& k) {
-      for_each_particle(ps.size(), [&](std::size_t i) {
-        if (ps.kind[i] != ParticleKind::fluid) return;
-        Real dr = 0;
-        for_each_neighbor(ctx, i, [&](std::size_t j, const VecD&, Real r) {
-          dr -= ps.m[j] / (ps.n[j] * p_.rho0) * k.F(r) * r * r;
-        });
-        if (dr < thr) ps.surface[i] = 1;
-      });
-    });
-    st.surface_particles = 0;
-    for (auto s : ps.surface) st.surface_particles += s;
-  }
 }
 
-void ProjectionSolver::assemble_ppe(const ParticleStore& ps, Real dt) {
+void ProjectionSolver::assemble_ppe(ParticleStore& ps, Real dt) {
   ScopedPhase timer(timers_, Phase::ppe_assembly);
-  const std::size_t n = ps.size();
   const PairContext ctx = pair_context(ps);
-  const Real eta2 = p_.eta2();
-
-  // Unknowns: interior fluid, and walls that have a fluid neighbour.
-  std::vector<std::uint8_t> unknown(n, 0);
-  for_each_particle(n, [&](std::size_t i) {
-    if (ps.kind[i] == ParticleKind::fluid) {
-      unknown[i] = ps.surface[i] ? 0 : 1;
-      return;
-    }
-    bool touches_fluid = false;
-    for_each_neighbor(ctx, i, [&](std::size_t j, const VecD&, Real) {
-      touches_fluid = touches_fluid || ps.kind[j] == ParticleKind::fluid;
-    });
-    unknown[i] = touches_fluid ? 1 : 0;
-  });
-  ppe_.row_of.assign(n, -1);
-  ppe_.particle_of_row.clear();
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!unknown[i]) continue;
-    ppe_.row_of[i] = static_cast<std::int32_t>(ppe_.particle_of_row.size());
-    ppe_.particle_of_row.push_back(i);
-  }
-  const auto rows = static_cast<Eigen::Index>(ppe_.particle_of_row.size());
-
-  // A neighbour takes part if it is an unknown or a Dirichlet (free-surface fluid) particle.
-  auto takes_part = [&](std::size_t j) {
-    return unknown[j] || ps.kind[j] == ParticleKind::fluid;
-  };
-  std::vector<Eigen::Index> nnz(static_cast<std::size_t>(rows) + 1, 0);
-  for_each_particle(static_cast<std::size_t>(rows), [&](std::size_t row) {
-    const std::size_t i = ppe_.particle_of_row[row];
-    Eigen::Index c = 1;
-    for_each_neighbor(ctx, i, [&](std::size_t j, const VecD&, Real) { c += unknown[j]; });
-    nnz[row + 1] = c;
-  });
-  for (std::size_t r = 1; r < nnz.size(); ++r) nnz[r] += nnz[r - 1];
-
-  auto& A = ppe_.A;
-  A.resize(rows, rows);
-  A.resizeNonZeros(nnz.back());
-  std::copy(nnz.begin(), nnz.end(), A.outerIndexPtr());
-  ppe_.rhs.resize(rows);
-  std::vector<std::uint8_t> has_dirichlet(static_cast<std::size_t>(rows), 0);
-
+  source_.assign(ps.size(), 0.0);
   visit_kernel(kernel_, [&](const auto& k) {
-    for_each_particle(static_cast<std::size_t>(rows), [&](std::size_t row) {
-      const std::size_t i = ppe_.particle_of_row[row];
-      const bool wall = ps.kind[i] == ParticleKind::wall;
-      auto* cols = A.innerIndexPtr() + nnz[row];
-      auto* vals = A.valuePtr() + nnz[row];
-      std::vector<std::pair<int, double>> entries;
-      entries.reserve(static_cast<std::size_t>(nnz[row + 1] - nnz[row]));
-      Real diag = 0, wall_source = 0, div = 0;
-      for_each_neighbor(ctx, i, [&](std::size_t j, const VecD& r_ij, Real r) {
-        if (!takes_part(j)) return;
-        const Real F = k.F(r);
-        const Real c = ppe_laplacian_shao_lo2003_coeff(ps.m[j], ps.rho[i], ps.rho[j], F, r * r, eta2);
-        diag -= c;
-        if (unknown[j]) {
-          entries.emplace_back(ppe_.row_of[j], c);
-        } else {
-          has_dirichlet[row] = 1;
-        }
-        if (wall) wall_source += c * dot(p_.gravity, r_ij);
-        const VecD u_j = ps.kind[j] == ParticleKind::fluid ? ps.u[j] : VecD{};
-        div += divergence_pair(ps.m[j], ps.u[i] - u_j, F, r_ij);
-      });
-      entries.emplace_back(static_cast<int>(row), diag);
-      std::sort(entries.begin(), entries.end());
-      for (std::size_t e = 0; e < entries.size(); ++e) {
-        cols[e] = entries[e].first;
-        vals[e] = entries[e].second;
-      }
-      if (wall) {
-        ppe_.rhs[static_cast<Eigen::Index>(row)] = -p_.rho0 * wall_source;
+    for_each_particle(ps.size(), [&](std::size_t i) {
+      if (ps.surface[i]) {
+        ps.p[i] = 0.0;  // the Dirichlet value
         return;
       }
-      const Real rho_ref = ps.n[i] * p_.rho0;
-      const Real b_density = (rho_ref - ps.rho[i]) / (rho_ref * dt * dt);
-      const Real b_divergence = div / ps.rho[i] / dt;
-      Real b = b_density;
-      if (p_.ppe_source == PpeSourceKind::divergence) b = b_divergence;
-      if (p_.ppe_source == PpeSourceKind::mixed)
-        b = p_.ppe_mixed_weight * b_density + (1.0 - p_.ppe_mixed_weight) * b_divergence;
-      ppe_.rhs[static_cast<Eigen::Index>(row)] = -b;
+      source_[i] = ppe_source_term(k, ctx, ps, i, dt, p_.rho0, p_.ppe_source, p_.ppe_mixed_weight);
     });
   });
-  ppe_.singular =
-      rows > 0 && std::none_of(has_dirichlet.begin(), has_dirichlet.end(), [](auto v) { return v; });
+  assemble_ppe_system(PpeAssembly{ps, ctx, kernel_, p_.eta2(), source_}, ppe_);
 }
 
 void ProjectionSolver::solve_ppe(ParticleStore& ps, StepStats& st) {
@@ -237,6 +184,7 @@ void ProjectionSolver::solve_ppe(ParticleStore& ps, StepStats& st) {
   }
   std::fill(ps.p.begin(), ps.p.end(), 0.0);
   for (Eigen::Index r = 0; r < rows; ++r) ps.p[ppe_.particle_of_row[static_cast<std::size_t>(r)]] = ppe_x_[r];
+  extrapolate_wall_pressure(kernel_, pair_context(ps), ps, p_.rho0, p_.gravity);
 }
 
 void ProjectionSolver::corrector(ParticleStore& ps, Real dt) {
@@ -247,21 +195,28 @@ void ProjectionSolver::corrector(ParticleStore& ps, Real dt) {
     for_each_particle(ps.size(), [&](std::size_t i) {
       if (ps.kind[i] != ParticleKind::fluid) return;
       VecD g{};
+      SymMat2 M;
       const Real p_i = ps.p[i], rho_i = ps.rho[i];
       for_each_neighbor(ctx, i, [&](std::size_t j, const VecD& r_ij, Real r) {
         const Real F = k.F(r);
-        if (p_.pressure_gradient == PressureGradientKind::symmetric) {
+        const Real V_j = ps.m[j] / ps.rho[j];
+        if (p_.pressure_gradient != PressureGradientKind::difference) {
           g += grad_p_symmetric_pair(ps.m[j], p_i, rho_i, ps.p[j], ps.rho[j], F, r_ij);
-        } else {
-          g += grad_p_difference_pair(ps.m[j] / ps.rho[j], p_i, ps.p[j], F, r_ij) / rho_i;
+          add_renormalisation_pair(M, V_j, F, r_ij);
+          return;
         }
+        g += grad_p_difference_pair(V_j, p_i, ps.p[j], F, r_ij) / rho_i;
+        add_renormalisation_pair(M, V_j, F, r_ij);
       });
+      // Renormalise where the matrix is well conditioned (not for near-isolated particles).
+      if (p_.pressure_gradient == PressureGradientKind::corrected && M.det() > 0.25) g = M.solve(g);
       grad[i] = g;
     });
   });
   for_each_particle(ps.size(), [&](std::size_t i) {
     if (ps.kind[i] != ParticleKind::fluid) return;
     ps.u[i] -= dt * grad[i];
+    ps.grad_p[i] = ps.rho[i] * grad[i];
     accel_[i] = (ps.u[i] - ps.u0[i]) / dt;
     ps.r[i] = ps.r0[i] + 0.5 * dt * (ps.u0[i] + ps.u[i]);
     p_.periodicity.wrap(ps.r[i]);
@@ -274,13 +229,7 @@ void ProjectionSolver::diagnostics(ParticleStore& ps, StepStats& st) {
   const PairContext ctx = pair_context(ps);
   visit_kernel(kernel_, [&](const auto& k) {
     for_each_particle(ps.size(), [&](std::size_t i) {
-      if (ps.kind[i] != ParticleKind::fluid) return;
-      Real div = 0;
-      for_each_neighbor(ctx, i, [&](std::size_t j, const VecD& r_ij, Real r) {
-        const VecD u_j = ps.kind[j] == ParticleKind::fluid ? ps.u[j] : VecD{};
-        div += divergence_pair(ps.m[j], ps.u[i] - u_j, k.F(r), r_ij);
-      });
-      ps.div_u[i] = div / ps.rho[i];
+      if (ps.kind[i] == ParticleKind::fluid) ps.div_u[i] = divergence_at(k, ctx, ps, i);
     });
   });
   st.max_speed = max_over_fluid(ps, [&](std::size_t i) { return norm(ps.u[i]); });
@@ -301,7 +250,7 @@ void ProjectionSolver::diagnostics(ParticleStore& ps, StepStats& st) {
   }
 }
 
-StepStats ProjectionSolver::step(ParticleStore& ps, Real dt_cap) {
+StepStats ProjectionSolver::step(ParticleStore& ps, Real dt_cap, Real time) {
   StepStats st;
   rebuild_neighbors(ps);
   const Real dt_stable = next_dt(ps);
@@ -320,6 +269,10 @@ StepStats ProjectionSolver::step(ParticleStore& ps, Real dt_cap) {
     const Real u_max = max_over_fluid(ps, [&](std::size_t i) { return norm(ps.u[i]); });
     const ShiftingParams sp{p_.dx, p_.shifting_coefficient * p_.h * u_max * dt, 0.2};
     st.max_shift = apply_shifting_lind2012(kernel_, pair_context(ps), ps, sp);
+  }
+  if (time < p_.damping_duration) {
+    const Real factor = std::exp(-dt / p_.damping_timescale);
+    for_each_particle(ps.size(), [&](std::size_t i) { ps.u[i] *= factor; });
   }
   diagnostics(ps, st);
   return st;

@@ -36,7 +36,7 @@ class ProjectionSolver {
 
   /// Advances ps by one adaptive step of at most dt_cap; returns what it did.
   /// Throws InstabilityError.
-  StepStats step(ParticleStore& ps, Real dt_cap);
+  StepStats step(ParticleStore& ps, Real dt_cap, Real time = 0.0);
 
   /// The time step the next call of step() will take.
   [[nodiscard]] Real next_dt(const ParticleStore& ps) const;
@@ -58,7 +58,7 @@ class ProjectionSolver {
   void ensure_neighbors_current(const ParticleStore& ps);
   void predictor(ParticleStore& ps, Real dt);
   void density_and_surface(ParticleStore& ps, StepStats& st);
-  void assemble_ppe(const ParticleStore& ps, Real dt);
+  void assemble_ppe(ParticleStore& ps, Real dt);
   void solve_ppe(ParticleStore& ps, StepStats& st);
   void corrector(ParticleStore& ps, Real dt);
   void diagnostics(ParticleStore& ps, StepStats& st);
@@ -71,6 +71,7 @@ class ProjectionSolver {
   PpeSolver ppe_solver_;
   PpeSystem ppe_;
   Eigen::VectorXd ppe_x_;
+  std::vector<Real> source_;  ///< PPE right-hand side b_i per particle
   PhaseTimers timers_;
   Real max_accel_ = 0;  ///< largest fluid acceleration of the last step, for the force limit
   std::vector<VecD> accel_;

@@ -28,6 +28,8 @@ struct SolverParams {
   PpeSolverKind ppe_solver = PpeSolverKind::cg_jacobi;
   Real ppe_tolerance = 1.0e-6;
   int ppe_max_iterations = 2000;
+  Real damping_duration = 0.0;   ///< initial velocity damping acts while t < this [s]
+  Real damping_timescale = 0.02; ///< [s]
   bool shifting = false;
   Real shifting_coefficient = 2.0;
   Periodicity periodicity;

@@ -1,0 +1,8 @@
+"""Post-processing of porosph output folders (`porosph run CASE.yaml --out OUT`).
+
+Modules:
+  io        -- read OUT/particles.pvd series, single .vtp files, timeseries.csv, case.resolved.yaml
+  dambreak  -- surge-front position of a dam break and its comparison with experiments
+
+Runs on Debian's /usr/bin/python3 with python3-numpy, python3-matplotlib and python3-vtk9 only.
+"""

@@ -1,0 +1,299 @@
+#!/usr/bin/python3
+"""`make validate`: run the validation cases with porosph, post-process them, judge the targets.
+
+Usage:
+  /usr/bin/python3 tools/validate.py [--porosph build/bin/porosph] [--results validation-results]
+                                     [--case NAME ...] [--threads N] [--post-only] [--list]
+
+For each case in CASES: `porosph run CASE.yaml --out RESULTS/<name>/run --overwrite --quiet`
+(log in RESULTS/<name>/porosph.log), then the case's post-processing, which writes
+RESULTS/<name>/<name>.png and RESULTS/<name>/<name>_errors.csv and returns its metrics. At the end
+RESULTS/summary.md holds a table (case, metric, value, target, pass/fail) and the figures.
+Exit status: 0 if every target is met, 1 if one is missed (or a run failed), 2 on usage errors.
+
+Adding a case: write a post-processing function `post_xxx(case, run_dir, case_dir) -> PostResult`
+and append a `ValidationCase(name, case file, post_xxx, description)` to CASES.
+"""
+
+import argparse
+import json
+import math
+import subprocess
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable, List, Optional
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from porosph_post import dambreak  # noqa: E402
+
+REPO_ROOT = Path(__file__).resolve().parents[1]
+
+
+# --- the framework --------------------------------------------------------------------------------
+
+
+@dataclass
+class Metric:
+    """One number a case is judged by. passed is None for metrics reported without a target."""
+
+    name: str
+    value: str  # formatted for the table
+    target: str = "-"
+    passed: Optional[bool] = None
+
+
+@dataclass
+class PostResult:
+    """What a case's post-processing returns: its metrics and the figures it wrote."""
+
+    metrics: List[Metric] = field(default_factory=list)
+    figures: List[Path] = field(default_factory=list)
+    tables: List[Path] = field(default_factory=list)
+
+
+@dataclass
+class ValidationCase:
+    """A validation case: a case file run by porosph and a post-processing function.
+
+    post(case, run_dir, case_dir) reads the output folder run_dir, writes its figure and table into
+    case_dir (RESULTS/<name>/<name>.png, <name>_errors.csv) and returns a PostResult.
+    """
+
+    name: str
+    case_file: str  # relative to the repository root
+    post: Callable[["ValidationCase", Path, Path], PostResult]
+    description: str = ""
+    options: dict = field(default_factory=dict)  # parameters for post (targets, limits)
+
+
+# --- post-processing functions --------------------------------------------------------------------
+
+
+def post_dambreak(case, run_dir, case_dir):
+    """Surge front against Koshizuka & Oka (target) and Martin & Moyce (reported)."""
+    opts = case.options
+    tmax, target = opts.get("tmax", 3.0), opts.get("max_rel_error", 0.10)
+    result = dambreak.analyse(run_dir, a=opts.get("a", dambreak.DEFAULT_COLUMN_WIDTH), tmax=tmax)
+    print(dambreak.format_table(result))
+    png, csv_path = case_dir / f"{case.name}.png", case_dir / f"{case.name}_errors.csv"
+    dambreak.plot(result, png, title=f"Dam break: surge front ({case.name})")
+    dambreak.write_error_csv(result, csv_path)
+
+    ko = result.comparisons["koshizuka_oka_1996"]
+    total = len(ko.rel_error) + ko.uncovered
+    metrics = [
+        Metric(f"K&O reference points covered (T* <= {tmax:g})", f"{len(ko.rel_error)}/{total}",
+               "all", ko.uncovered == 0 and total > 0),
+        Metric(f"max rel. front error vs K&O (T* <= {tmax:g})", _pct(ko.max_error),
+               f"< {100 * target:g} %, all points",
+               ko.uncovered == 0 and not math.isnan(ko.max_error) and ko.max_error < target),
+        Metric(f"RMS rel. front error vs K&O (T* <= {tmax:g})", _pct(ko.rms_error)),
+    ]
+    for name, c in result.comparisons.items():
+        if name != "koshizuka_oka_1996":
+            metrics.append(Metric(f"max rel. front error vs {c.label} (T* <= {tmax:g})",
+                                  f"{_pct(c.max_error)} ({len(c.rel_error)} pts)"))
+    return PostResult(metrics, [png], [csv_path])
+
+
+# --- the list of cases ----------------------------------------------------------------------------
+
+CASES = [
+    ValidationCase(
+        "dambreak_fine", "cases/dambreak_fine.yaml", post_dambreak,
+        "Dam break a = 0.146 m, dx = a/40: surge front vs Koshizuka & Oka (1996), Martin & Moyce (1952)",
+        {"tmax": 3.0, "max_rel_error": 0.10, "a": 0.146},
+    ),
+    # Future entries, each with its own post function, e.g.:
+    # ValidationCase("dambreak_porous", "cases/dambreak_porous.yaml", post_dambreak_porous, ...),
+    # ValidationCase("poiseuille", "cases/poiseuille.yaml", post_poiseuille, ...),
+]
+
+
+# --- running --------------------------------------------------------------------------------------
+
+
+@dataclass
+class CaseOutcome:
+    case: ValidationCase
+    run_ok: bool
+    run_note: str
+    seconds: float
+    post: Optional[PostResult] = None
+    post_error: Optional[str] = None
+
+    @property
+    def passed(self):
+        if not self.run_ok or self.post is None:
+            return False
+        return all(m.passed is not False for m in self.post.metrics)
+
+
+def _last_time(timeseries):
+    """Last simulated time in a timeseries.csv being written, or None."""
+    try:
+        with open(timeseries, "rb") as f:
+            f.seek(0, 2)
+            f.seek(max(0, f.tell() - 4096))
+            lines = f.read().decode(errors="replace").strip().splitlines()
+        return float(lines[-1].split(",")[0]) if len(lines) > 1 else None
+    except (OSError, ValueError, IndexError):
+        return None
+
+
+def _end_time(case_file):
+    try:
+        text = Path(case_file).read_text()
+        for line in text.splitlines():
+            if line.strip().startswith("time:") and "end:" in line:
+                return float(line.split("end:")[1].strip(" }\n"))
+            if line.strip().startswith("end:"):
+                return float(line.split(":")[1].split("#")[0])
+    except (OSError, ValueError):
+        pass
+    return None
+
+
+def run_porosph(case, porosph, case_dir, threads, progress_every):
+    """Run porosph on the case into case_dir/run, showing progress. Returns (ok, note, seconds)."""
+    run_dir = case_dir / "run"
+    case_file = REPO_ROOT / case.case_file
+    cmd = [str(porosph), "run", str(case_file), "--out", str(run_dir), "--overwrite", "--quiet"]
+    if threads:
+        cmd += ["--threads", str(threads)]
+    log_path = case_dir / "porosph.log"
+    t_end = _end_time(case_file)
+    start = time.monotonic()
+    with open(log_path, "w") as log:
+        log.write("$ " + " ".join(cmd) + "\n")
+        log.flush()
+        proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, cwd=REPO_ROOT)
+        while True:
+            try:
+                rc = proc.wait(timeout=progress_every)
+                break
+            except subprocess.TimeoutExpired:
+                t_sim = _last_time(run_dir / "timeseries.csv")
+                sim = "" if t_sim is None else f", t = {t_sim:.4g}" + (
+                    f" / {t_end:g} s" if t_end else " s")
+                print(f"  [{case.name}] running, {time.monotonic() - start:.0f} s elapsed{sim}",
+                      flush=True)
+    seconds = time.monotonic() - start
+    status = None
+    try:
+        status = json.loads((run_dir / "summary.json").read_text()).get("status")
+    except (OSError, ValueError):
+        pass
+    note = f"exit {rc}" + (f", status {status}" if status else "") + f", {seconds:.0f} s"
+    if rc != 0:
+        tail = log_path.read_text().strip().splitlines()[-3:]
+        note += "; " + " | ".join(line.strip() for line in tail if not line.startswith("$ "))
+    return rc == 0, note, seconds
+
+
+def run_case(case, args, index, count):
+    case_dir = args.results / case.name
+    case_dir.mkdir(parents=True, exist_ok=True)
+    print(f"[{index}/{count}] {case.name}: {case.description}", flush=True)
+    if args.post_only:
+        ok, note, seconds = (True, "post-processing only (existing run)", 0.0)
+    else:
+        ok, note, seconds = run_porosph(case, args.porosph, case_dir, args.threads,
+                                        args.progress_every)
+    print(f"  [{case.name}] porosph: {note}", flush=True)
+    outcome = CaseOutcome(case, ok, note, seconds)
+    run_dir = case_dir / "run"
+    if (run_dir / "particles.pvd").is_file():
+        try:  # post-process even a failed run: its plot shows how far it got
+            outcome.post = case.post(case, run_dir, case_dir)
+        except Exception as exc:  # noqa: BLE001 -- reported in the summary, the run continues
+            outcome.post_error = f"{type(exc).__name__}: {exc}"
+            print(f"  [{case.name}] post-processing failed: {outcome.post_error}", flush=True)
+    else:
+        outcome.post_error = f"{run_dir}/particles.pvd missing"
+    verdict = "PASS" if outcome.passed else "FAIL"
+    print(f"  [{case.name}] {verdict} ({time.monotonic() - args.start:.0f} s total elapsed)",
+          flush=True)
+    return outcome
+
+
+def write_summary(outcomes, path):
+    """RESULTS/summary.md: table of metrics and the figures."""
+    lines = ["# porosph validation", "",
+             f"{sum(o.passed for o in outcomes)}/{len(outcomes)} cases pass.", "",
+             "| case | metric | value | target | result |", "|---|---|---|---|---|"]
+    for o in outcomes:
+        name = o.case.name
+        lines.append(f"| {name} | porosph run | {o.run_note.replace('|', '/')} | exit 0 | "
+                     f"{'pass' if o.run_ok else 'FAIL'} |")
+        if o.post_error:
+            lines.append(f"| {name} | post-processing | {o.post_error.replace('|', '/')} | - | FAIL |")
+        for m in (o.post.metrics if o.post else []):
+            result = "-" if m.passed is None else ("pass" if m.passed else "FAIL")
+            lines.append(f"| {name} | {m.name} | {m.value} | {m.target} | {result} |")
+    lines.append("")
+    for o in outcomes:
+        lines += [f"## {o.case.name}", "", o.case.description, "",
+                  f"Case file: `{o.case.case_file}`; output: `{o.case.name}/run/`.", ""]
+        for fig in (o.post.figures if o.post else []):
+            rel = fig.relative_to(path.parent)
+            lines += [f"![{o.case.name}]({rel.as_posix()})", ""]
+        for table in (o.post.tables if o.post else []):
+            rel = table.relative_to(path.parent)
+            lines += [f"Table: [{rel.as_posix()}]({rel.as_posix()})", ""]
+    path.write_text("\n".join(lines))
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--porosph", type=Path, default=REPO_ROOT / "build" / "bin" / "porosph",
+                        help="the porosph binary (default: <repo>/build/bin/porosph)")
+    parser.add_argument("--results", type=Path, default=REPO_ROOT / "validation-results",
+                        help="results folder (default: <repo>/validation-results)")
+    parser.add_argument("--case", action="append", default=None, metavar="NAME",
+                        help="run only this case (repeatable)")
+    parser.add_argument("--threads", type=int, default=None, help="porosph --threads")
+    parser.add_argument("--post-only", action="store_true",
+                        help="skip the runs, post-process the existing RESULTS/<name>/run folders")
+    parser.add_argument("--progress-every", type=float, default=15.0, metavar="S",
+                        help="seconds between progress lines (default: %(default)s)")
+    parser.add_argument("--list", action="store_true", help="list the cases and exit")
+    args = parser.parse_args(argv)
+
+    if args.list:
+        for c in CASES:
+            print(f"{c.name:<20} {c.case_file:<32} {c.description}")
+        return 0
+    cases = CASES
+    if args.case:
+        unknown = sorted(set(args.case) - {c.name for c in CASES})
+        if unknown:
+            parser.error(f"unknown case(s) {', '.join(unknown)}; known: "
+                         f"{', '.join(c.name for c in CASES)}")
+        cases = [c for c in CASES if c.name in args.case]
+    args.porosph = args.porosph.resolve()
+    if not args.post_only and not args.porosph.is_file():
+        parser.error(f"{args.porosph}: porosph binary not found (build it, or pass --porosph)")
+    args.results = args.results.resolve()
+    args.results.mkdir(parents=True, exist_ok=True)
+    args.start = time.monotonic()
+
+    outcomes = [run_case(c, args, i + 1, len(cases)) for i, c in enumerate(cases)]
+    summary = args.results / "summary.md"
+    write_summary(outcomes, summary)
+    failed = [o.case.name for o in outcomes if not o.passed]
+    print(f"\nsummary: {summary}")
+    print(f"{len(outcomes) - len(failed)}/{len(outcomes)} cases pass"
+          + (f"; FAILED: {', '.join(failed)}" if failed else ""))
+    return 1 if failed else 0
+
+
+def _pct(value):
+    return "n/a" if math.isnan(value) else f"{100.0 * value:.2f} %"
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -9,7 +9,7 @@ porosph_module(physics SOURCES physics/viscosity.cpp physics/shifting.cpp physic
                DEPS porosph_operators)
 porosph_module(boundary SOURCES boundary/free_surface.cpp boundary/walls.cpp
                DEPS porosph_operators)
-porosph_module(solver SOURCES solver/ppe.cpp solver/time_step.cpp solver/projection.cpp
+porosph_module(solver SOURCES solver/ppe.cpp solver/consistent_projection.cpp solver/time_step.cpp solver/projection.cpp
                DEPS porosph_physics porosph_boundary Eigen3::Eigen)
 porosph_module(io SOURCES io/case_loader.cpp io/case_keys.cpp io/vtk_writer.cpp io/csv_writer.cpp
                           io/atomic_file.cpp

@@ -153,9 +153,11 @@ TEST(CaseLoader, DefaultsWhenKeysAreAbsent) {
   EXPECT_DOUBLE_EQ(s.numerics.dt_max, 1.0e-3);
   EXPECT_DOUBLE_EQ(s.numerics.dt_min, 1.0e-9);
   EXPECT_EQ(s.numerics.wall_layers, 3);
-  EXPECT_EQ(s.numerics.ppe.source, PpeSourceKind::density);
+  EXPECT_EQ(s.numerics.ppe.op, PpeOperatorKind::consistent);
+  EXPECT_EQ(s.numerics.ppe.source, PpeSourceKind::divergence);
   EXPECT_EQ(s.numerics.ppe.solver, PpeSolverKind::cg_jacobi);
-  EXPECT_EQ(s.numerics.ppe.max_iterations, 2000);
+  EXPECT_DOUBLE_EQ(s.numerics.ppe.tolerance, 1.0e-5);
+  EXPECT_EQ(s.numerics.ppe.max_iterations, 5000);
   EXPECT_FALSE(s.numerics.shifting.enabled);
   EXPECT_EQ(s.output.directory, "output");
   EXPECT_DOUBLE_EQ(s.output.interval, 0.1);
@@ -242,6 +244,7 @@ void expect_same_numerics(const NumericsSpec& a, const NumericsSpec& b) {
   EXPECT_EQ(a.ppe.source, b.ppe.source);
   EXPECT_DOUBLE_EQ(a.ppe.mixed_weight, b.ppe.mixed_weight);
   EXPECT_EQ(a.ppe.solver, b.ppe.solver);
+  EXPECT_EQ(a.ppe.op, b.ppe.op);
   EXPECT_DOUBLE_EQ(a.ppe.tolerance, b.ppe.tolerance);
   EXPECT_EQ(a.ppe.max_iterations, b.ppe.max_iterations);
   EXPECT_EQ(a.shifting.enabled, b.shifting.enabled);

@@ -77,6 +77,7 @@ SolverParams solver_params_from_case(const CaseSpec& spec) {
   p.dt_min = nm.dt_min;
   p.free_surface_threshold = nm.free_surface_threshold;
   p.pressure_gradient = nm.pressure_gradient;
+  p.ppe_operator = nm.ppe.op;
   p.ppe_source = nm.ppe.source;
   p.ppe_mixed_weight = nm.ppe.mixed_weight;
   p.ppe_solver = nm.ppe.solver;

@@ -14,5 +14,9 @@ enum class PressureGradientKind { symmetric, difference, corrected };
 /// (Cummins & Rudman 1999), or a weighted mix of both (after Khayyer et al. 2008).
 enum class PpeSourceKind { density, divergence, mixed };
 enum class PpeSolverKind { cg_jacobi, bicgstab_jacobi };
+/// The pressure Poisson operator: the Laplacian of Shao & Lo (2003), the paper's eq. 6, with
+/// the corrector's own gradient (walls solve the PPE), or the consistent operator D G built from
+/// the corrector's renormalised gradient and the divergence (solver/consistent_projection.hpp).
+enum class PpeOperatorKind { shao_lo, consistent };
 
 }  // namespace porosph

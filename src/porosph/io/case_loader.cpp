@@ -335,6 +335,9 @@ using Choices = std::array<Choice<E>, N>;
 constexpr Choices<KernelKind, 2> kernel_choices() {
   return {{{"cubic_spline", KernelKind::cubic_spline}, {"wendland_c2", KernelKind::wendland_c2}}};
 }
+constexpr Choices<PpeOperatorKind, 2> operator_choices() {
+  return {{{"shao_lo", PpeOperatorKind::shao_lo}, {"consistent", PpeOperatorKind::consistent}}};
+}
 constexpr Choices<PressureGradientKind, 3> gradient_choices() {
   return {{{"symmetric", PressureGradientKind::symmetric},
            {"difference", PressureGradientKind::difference},
@@ -488,6 +491,7 @@ PpeSpec read_ppe(const MapReader& m) {
   p.source = read_choice(m, "source", source_choices(), p.source);
   p.mixed_weight = m.get("mixed_weight", p.mixed_weight);
   p.solver = read_choice(m, "solver", solver_choices(), p.solver);
+  p.op = read_choice(m, "operator", operator_choices(), p.op);
   p.tolerance = m.get("tolerance", p.tolerance);
   p.max_iterations = m.get("max_iterations", p.max_iterations);
   return p;
@@ -849,13 +853,14 @@ std::string numerics_yaml(const NumericsSpec& n) {
   return fmt::format(
       "numerics:\n  dx: {}\n  h_over_dx: {}\n  kernel: {}\n  cfl: {}\n  dt_max: {}\n"
       "  dt_min: {}\n  free_surface_threshold: {}\n  wall_layers: {}\n  pressure_gradient: {}\n"
-      "  ppe:\n    source: {}\n    mixed_weight: {}\n    solver: {}\n    tolerance: {}\n"
+      "  ppe:\n    operator: {}\n    source: {}\n    mixed_weight: {}\n    solver: {}\n    tolerance: {}\n"
       "    max_iterations: {}\n"
       "  shifting:\n    enabled: {}\n    coefficient: {}\n"
       "  damping:\n    duration: {}\n    timescale: {}\n",
       num(n.dx), num(n.h_over_dx), name_of(kernel_choices(), n.kernel), num(n.cfl), num(n.dt_max),
       num(n.dt_min), num(n.free_surface_threshold), n.wall_layers,
-      name_of(gradient_choices(), n.pressure_gradient), name_of(source_choices(), n.ppe.source),
+      name_of(gradient_choices(), n.pressure_gradient), name_of(operator_choices(), n.ppe.op),
+      name_of(source_choices(), n.ppe.source),
       num(n.ppe.mixed_weight), name_of(solver_choices(), n.ppe.solver), num(n.ppe.tolerance),
       n.ppe.max_iterations, bool_text(n.shifting.enabled), num(n.shifting.coefficient),
       num(n.damping.duration), num(n.damping.timescale));

@@ -107,11 +107,12 @@ struct PhysicsSpec {
 
 /// numerics.ppe
 struct PpeSpec {
-  PpeSourceKind source = PpeSourceKind::density;
+  PpeOperatorKind op = PpeOperatorKind::consistent;  ///< numerics.ppe.operator
+  PpeSourceKind source = PpeSourceKind::divergence;
   Real mixed_weight = 0.5;   ///< mixed: weight of the density-invariant part in [0, 1]
   PpeSolverKind solver = PpeSolverKind::cg_jacobi;
-  Real tolerance = 1.0e-6;   ///< relative residual |b - Ax| / |b|
-  int max_iterations = 2000;
+  Real tolerance = 1.0e-5;   ///< relative residual |b - Ax| / |b|
+  int max_iterations = 5000;
 };
 
 /// numerics.shifting (Lind et al. 2012 Fickian shifting)

@@ -8,12 +8,12 @@ namespace porosph {
 namespace {
 
 template <class Solver>
-PpeResult run_solver(Solver& solver, const PpeSystem& sys, Eigen::VectorXd& x, Real tol,
-                     int max_it) {
+PpeResult run_solver(Solver& solver, const Eigen::SparseMatrix<double, Eigen::RowMajor>& A,
+                     const Eigen::VectorXd& rhs, Eigen::VectorXd& x, Real tol, int max_it) {
   solver.setTolerance(tol);
   solver.setMaxIterations(max_it);
-  solver.compute(sys.A);
-  x = solver.solveWithGuess(sys.rhs, x);
+  solver.compute(A);
+  x = solver.solveWithGuess(rhs, x);
   PpeResult r;
   r.iterations = static_cast<int>(solver.iterations());
   r.residual = solver.error();
@@ -24,24 +24,36 @@ PpeResult run_solver(Solver& solver, const PpeSystem& sys, Eigen::VectorXd& x, R
 }  // namespace
 
 PpeResult PpeSolver::solve(PpeSystem& sys, Eigen::VectorXd& x) const {
-  const auto n = sys.A.rows();
+  return solve(sys.A, sys.rhs, sys.singular, nullptr, true, x);
+}
+
+PpeResult PpeSolver::solve(const Eigen::SparseMatrix<double, Eigen::RowMajor>& A,
+                           Eigen::VectorXd& rhs, bool singular, const Eigen::VectorXd* weights,
+                           bool symmetric, Eigen::VectorXd& x) const {
+  const auto n = A.rows();
   if (n == 0) return PpeResult{0, 0.0, true};
   if (x.size() != n) x = Eigen::VectorXd::Zero(n);
-  if (sys.singular) sys.rhs.array() -= sys.rhs.mean();
-  if (sys.rhs.squaredNorm() == 0.0) {
+  if (singular) {
+    if (weights) {
+      rhs.array() -= weights->dot(rhs) / weights->sum();
+    } else {
+      rhs.array() -= rhs.mean();
+    }
+  }
+  if (rhs.squaredNorm() == 0.0) {
     x.setZero();
     return PpeResult{0, 0.0, true};
   }
   using Mat = Eigen::SparseMatrix<double, Eigen::RowMajor>;
   PpeResult res;
-  if (kind_ == PpeSolverKind::bicgstab_jacobi) {
+  if (kind_ == PpeSolverKind::bicgstab_jacobi || !symmetric) {
     Eigen::BiCGSTAB<Mat, Eigen::DiagonalPreconditioner<double>> s;
-    res = run_solver(s, sys, x, tol_, max_it_);
+    res = run_solver(s, A, rhs, x, tol_, max_it_);
   } else {
     Eigen::ConjugateGradient<Mat, Eigen::Lower | Eigen::Upper, Eigen::DiagonalPreconditioner<double>> s;
-    res = run_solver(s, sys, x, tol_, max_it_);
+    res = run_solver(s, A, rhs, x, tol_, max_it_);
   }
-  if (sys.singular) x.array() -= x.minCoeff();
+  if (singular) x.array() -= x.minCoeff();
   return res;
 }
 

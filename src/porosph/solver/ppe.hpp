@@ -62,6 +62,13 @@ class PpeSolver {
   /// Solves sys in place of x (x: warm start in, solution out, one entry per row).
   PpeResult solve(PpeSystem& sys, Eigen::VectorXd& x) const;
 
+  /// Solves A x = rhs. A singular system (null space: constants) has rhs made consistent with
+  /// the weights w (the left null vector, e.g. particle volumes) and the gauge min x = 0.
+  /// `symmetric` false forces BiCGSTAB.
+  PpeResult solve(const Eigen::SparseMatrix<double, Eigen::RowMajor>& A, Eigen::VectorXd& rhs,
+                  bool singular, const Eigen::VectorXd* weights, bool symmetric,
+                  Eigen::VectorXd& x) const;
+
  private:
   PpeSolverKind kind_;
   Real tol_;

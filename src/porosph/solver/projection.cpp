@@ -217,11 +217,73 @@ void ProjectionSolver::corrector(ParticleStore& ps, Real dt) {
     if (ps.kind[i] != ParticleKind::fluid) return;
     ps.u[i] -= dt * grad[i];
     ps.grad_p[i] = ps.rho[i] * grad[i];
+  });
+  advance_positions(ps, dt);
+}
+
+void ProjectionSolver::advance_positions(ParticleStore& ps, Real dt) {
+  for_each_particle(ps.size(), [&](std::size_t i) {
+    if (ps.kind[i] != ParticleKind::fluid) return;
     accel_[i] = (ps.u[i] - ps.u0[i]) / dt;
     ps.r[i] = ps.r0[i] + 0.5 * dt * (ps.u0[i] + ps.u[i]);
     p_.periodicity.wrap(ps.r[i]);
   });
   max_accel_ = max_over_fluid(ps, [&](std::size_t i) { return norm(accel_[i]); });
+}
+
+void ProjectionSolver::consistent_projection(ParticleStore& ps, Real dt, StepStats& st) {
+  const PairContext ctx = pair_context(ps);
+  Real div_weight = 1.0;
+  {
+    ScopedPhase timer(timers_, Phase::ppe_assembly);
+    ConsistentInput in{ps, ctx, kernel_, p_.rho0, p_.gravity};
+    in.symmetric = p_.pressure_gradient == PressureGradientKind::symmetric;
+    assemble_consistent(in, csys_);
+    // Density-invariant part (Shao & Lo 2003): (n rho0 - rho*) / (n rho0 dt^2).
+    const Real w_density = p_.ppe_source == PpeSourceKind::density  ? 1.0
+                           : p_.ppe_source == PpeSourceKind::mixed ? p_.ppe_mixed_weight
+                                                                   : 0.0;
+    div_weight = 1.0 - w_density;
+    source_.assign(ps.size(), 0.0);
+    for_each_particle(ps.size(), [&](std::size_t i) {
+      if (ps.kind[i] != ParticleKind::fluid || ps.surface[i]) return;
+      const Real rho_ref = ps.n[i] * p_.rho0;
+      // In the V-weighted form (D = G^T V ~ -V div) the density term enters as
+      // V_i (rho* - n rho0) / (n rho0 dt^2).
+      source_[i] = w_density * ps.m[i] / ps.rho[i] * (ps.rho[i] - rho_ref) / (rho_ref * dt * dt);
+    });
+  }
+  ScopedPhase timer(timers_, Phase::ppe_solve);
+  Eigen::VectorXd rhs = consistent_rhs(csys_, ps, dt, div_weight, source_);
+  const auto nu = static_cast<Eigen::Index>(csys_.slot_of_unknown.size());
+  ppe_x_.resize(nu);
+  Eigen::VectorXd volume(nu);
+  for (Eigen::Index k = 0; k < nu; ++k) {
+    const std::size_t i = csys_.slot_of_unknown[static_cast<std::size_t>(k)];
+    ppe_x_[k] = ps.p[i];
+    volume[k] = ps.m[i] / ps.rho[i];
+  }
+  const PpeResult res =
+      ppe_solver_.solve(csys_.A, rhs, csys_.singular, nullptr, true, ppe_x_);
+  st.ppe_iterations = res.iterations;
+  st.ppe_residual = res.residual;
+  st.ppe_singular = csys_.singular;
+  st.unknowns = static_cast<std::size_t>(nu);
+  if (!res.converged) {
+    throw InstabilityError(fmt::format(
+        "pressure Poisson equation did not converge: relative residual {:.3e} after {} "
+        "iterations (numerics.ppe.tolerance {:.1e}, numerics.ppe.max_iterations {})",
+        res.residual, res.iterations, p_.ppe_tolerance, p_.ppe_max_iterations));
+  }
+  scatter_consistent_pressure(csys_, ppe_x_, ps);
+  const Eigen::VectorXd grad = consistent_gradient(csys_, ppe_x_);
+  for_each_particle(csys_.slot_of_fluid.size(), [&](std::size_t f) {
+    const std::size_t i = csys_.slot_of_fluid[f];
+    const VecD g{{grad[static_cast<Eigen::Index>(2 * f)], grad[static_cast<Eigen::Index>(2 * f + 1)]}};
+    ps.u[i] -= dt * g;
+    ps.grad_p[i] = ps.rho[i] * g;
+  });
+  advance_positions(ps, dt);
 }
 
 void ProjectionSolver::diagnostics(ParticleStore& ps, StepStats& st) {
@@ -261,9 +323,13 @@ StepStats ProjectionSolver::step(ParticleStore& ps, Real dt_cap, Real time) {
   st.dt = dt;
   predictor(ps, dt);
   density_and_surface(ps, st);
-  assemble_ppe(ps, dt);
-  solve_ppe(ps, st);
-  corrector(ps, dt);
+  if (p_.ppe_operator == PpeOperatorKind::consistent) {
+    consistent_projection(ps, dt, st);
+  } else {
+    assemble_ppe(ps, dt);
+    solve_ppe(ps, st);
+    corrector(ps, dt);
+  }
   if (p_.shifting) {
     ensure_neighbors_current(ps);
     const Real u_max = max_over_fluid(ps, [&](std::size_t i) { return norm(ps.u[i]); });

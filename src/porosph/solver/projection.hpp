@@ -12,6 +12,7 @@
 #include "porosph/neighbors/cell_list.hpp"
 #include "porosph/operators/sph_operators.hpp"
 #include "porosph/particles/particle_store.hpp"
+#include "porosph/solver/consistent_projection.hpp"
 #include "porosph/solver/ppe.hpp"
 #include "porosph/solver/solver_params.hpp"
 
@@ -61,6 +62,10 @@ class ProjectionSolver {
   void assemble_ppe(ParticleStore& ps, Real dt);
   void solve_ppe(ParticleStore& ps, StepStats& st);
   void corrector(ParticleStore& ps, Real dt);
+  /// PPE and corrector with the consistent operator D G (replaces the three calls above).
+  void consistent_projection(ParticleStore& ps, Real dt, StepStats& st);
+  /// Positions from the corrected velocity, r = r_n + dt (u_n + u) / 2 (paper eq. 19).
+  void advance_positions(ParticleStore& ps, Real dt);
   void diagnostics(ParticleStore& ps, StepStats& st);
 
   SolverParams p_;
@@ -70,6 +75,7 @@ class ProjectionSolver {
   NeighborList nl_;
   PpeSolver ppe_solver_;
   PpeSystem ppe_;
+  ConsistentSystem csys_;
   Eigen::VectorXd ppe_x_;
   std::vector<Real> source_;  ///< PPE right-hand side b_i per particle
   PhaseTimers timers_;

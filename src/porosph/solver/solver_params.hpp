@@ -23,6 +23,7 @@ struct SolverParams {
   Real dt_min = 1.0e-9;        ///< [s]
   Real free_surface_threshold = 0.9;
   PressureGradientKind pressure_gradient = PressureGradientKind::symmetric;
+  PpeOperatorKind ppe_operator = PpeOperatorKind::consistent;
   PpeSourceKind ppe_source = PpeSourceKind::density;
   Real ppe_mixed_weight = 0.5;
   PpeSolverKind ppe_solver = PpeSolverKind::cg_jacobi;

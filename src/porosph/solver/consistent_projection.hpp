@@ -1,0 +1,84 @@
+#pragma once
+// The consistent (exact) projection: the pressure Poisson operator is the product of the very
+// discrete divergence and gradient that the corrector uses, A = D G, so that after the corrector
+// the discrete divergence of the velocity vanishes on every interior particle.
+//
+// Why: with the Shao & Lo (2003) Laplacian L and a separate SPH gradient G, L != D G near free
+// surfaces and walls. An error mode for which D G / L > 2 is amplified at every step, however
+// small dt is (smaller steps: faster growth in time), which shows in a still tank as a noise
+// that grows without bound. With A = D G the velocity update is a projection (eigenvalues 0 and
+// 1) and cannot amplify anything. docs/decisions/0002-consistent-projection.md has the
+// derivation and the measurements.
+//
+// Operators (notation of docs/notation.md, V_j = m_j / rho_j):
+//   gradient  (G p)_i = B_i^-1 sum_j V_j (p_j - p_i) grad_i W_ij / rho_i      (renormalised
+//             difference form, Bonet & Lok 1999: exact for linear p, also at the free surface)
+//   divergence (D u)_i = -(1/rho_i) sum_j m_j u_ij . grad_i W_ij, with u_ij = (u_i . n_w) n_w
+//             for a wall neighbour w (only the normal velocity counts: no penetration)
+//   wall pressure p_w = sum_f a_wf p_f + b_w,  a_wf = W_wf / sum_f W_wf,
+//             b_w = rho0 g . sum_f a_wf (r_w - r_f)   (Adami et al. 2012, wall at rest)
+// Unknowns are the interior fluid pressures; free-surface particles hold p = 0; the walls are
+// eliminated through their extrapolation, so G maps interior pressures to all fluid particles
+// with an affine part c from the b_w.
+
+#include <Eigen/Sparse>
+#include <cstdint>
+#include <vector>
+
+#include "porosph/kernels/kernel.hpp"
+#include "porosph/operators/sph_operators.hpp"
+#include "porosph/particles/particle_store.hpp"
+
+namespace porosph {
+
+struct ConsistentSystem {
+  std::vector<std::int32_t> fluid_of;      ///< slot -> fluid index (-1 if wall)
+  std::vector<std::int32_t> unknown_of;    ///< slot -> unknown index (-1 if not an unknown)
+  std::vector<std::size_t> slot_of_fluid;  ///< fluid index -> slot
+  std::vector<std::size_t> slot_of_unknown;
+  Eigen::SparseMatrix<double, Eigen::RowMajor> G;  ///< (2 n_fluid) x n_unknown [1/(kg/m^3 m)]
+  Eigen::VectorXd c;                               ///< (2 n_fluid): G's affine part
+  Eigen::SparseMatrix<double, Eigen::RowMajor> D;  ///< n_unknown x (2 n_fluid)
+  Eigen::SparseMatrix<double, Eigen::RowMajor> A;  ///< D G
+  Eigen::VectorXd rhs;
+  Eigen::VectorXd penalty_rhs;  ///< right-hand side part of the wall regularisation
+  bool singular = false;  ///< no Dirichlet particle: pressure defined up to a constant
+  /// Wall extrapolation, per wall slot: (fluid slot, weight) pairs and the constant b_w.
+  std::vector<std::vector<std::pair<std::size_t, Real>>> wall_weights;
+  std::vector<Real> wall_constant;
+};
+
+struct ConsistentInput {
+  const ParticleStore& ps;  ///< rho, surface, normal, n current; u holds u*
+  const PairContext& ctx;
+  const Kernel& kernel;
+  Real rho0;
+  VecD gravity;
+  /// true: wet wall particles are unknowns of the projection (their pressures enforce no
+  /// penetration); false: walls carry the fluid pressure extrapolated (Adami et al. 2012).
+  bool walls_solved = true;
+  /// Gradient: the symmetric form of the paper (eq. 3), adjoint to the difference divergence in
+  /// the mass inner product; false: the renormalised difference form (adjoint in volumes).
+  bool symmetric = true;
+  /// Weight of the wall regularisation relative to the mean diagonal of D G.
+  Real wall_penalty = 0.1;
+};
+
+/// Builds G, c, D and A = D G at the current positions.
+void assemble_consistent(const ConsistentInput& in, ConsistentSystem& sys);
+
+/// Right-hand side of D G p = div_weight D u* / dt - D c + b, with u* = ps.u and b_i
+/// (extra_source, per slot) on the unknowns.
+Eigen::VectorXd consistent_rhs(const ConsistentSystem& sys, const ParticleStore& ps, Real dt,
+                               Real div_weight, const std::vector<Real>& extra_source);
+
+/// Pressure gradient / rho on every fluid particle (fluid order, 2 per particle) for the
+/// interior pressures x.
+Eigen::VectorXd consistent_gradient(const ConsistentSystem& sys, const Eigen::VectorXd& x);
+
+/// Writes the pressures into ps.p: x on unknowns, 0 on the free surface, the extrapolation on
+/// walls.
+void scatter_consistent_pressure(const ConsistentSystem& sys, const Eigen::VectorXd& x,
+                                 ParticleStore& ps);
+
+}  // namespace porosph

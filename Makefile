@@ -1,0 +1,49 @@
+# porosph: the two commands of the README are `make run` and `make test`.
+# Every target installs missing Debian packages first (scripts/install-deps.sh, idempotent).
+
+BUILD ?= build
+JOBS ?= $(shell nproc)
+PYTHON := /usr/bin/python3
+CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
+
+.PHONY: all deps configure build run test validate bench test-asan clean
+
+all: build
+
+deps:
+	@bash scripts/install-deps.sh
+
+configure: deps
+	@cmake -S . -B $(BUILD) $(CMAKE_FLAGS) > /dev/null
+
+build: configure
+	@cmake --build $(BUILD) -j $(JOBS)
+
+# The default case: the dam break at low resolution, ParaView output and a plot of the front
+# against the experiments, in output/dambreak.
+run: build
+	$(BUILD)/bin/porosph run cases/dambreak.yaml --overwrite
+	$(PYTHON) tools/plot_dambreak.py output/dambreak
+	@echo "ParaView: open output/dambreak/particles.pvd and output/dambreak/walls.vtp"
+
+# The whole test suite (unit, physics and tool tests).
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 600
+
+# Longer validation runs with plots and error tables in validation-results/.
+validate: build
+	$(PYTHON) tools/validate.py --porosph $(BUILD)/bin/porosph
+
+bench: deps
+	@cmake -S . -B $(BUILD)-bench -DCMAKE_BUILD_TYPE=Release -DPOROSPH_BUILD_BENCH=ON > /dev/null
+	@cmake --build $(BUILD)-bench -j $(JOBS) --target porosph_bench
+	$(BUILD)-bench/bench/porosph_bench --benchmark_out=bench/results.csv --benchmark_out_format=csv
+
+# Unit tests under AddressSanitizer and UndefinedBehaviorSanitizer.
+test-asan: deps
+	@cmake -S . -B $(BUILD)-asan -DCMAKE_BUILD_TYPE=Debug -DPOROSPH_SANITIZE=ON > /dev/null
+	@cmake --build $(BUILD)-asan -j $(JOBS)
+	cd $(BUILD)-asan && ctest --output-on-failure -L unit -j $(JOBS)
+
+clean:
+	rm -rf $(BUILD) $(BUILD)-bench $(BUILD)-asan

@@ -48,12 +48,20 @@ int main(int argc, char** argv) {
   double end_time = -1;
   auto* run_cmd = app.add_subcommand("run", "run a case");
   run_cmd->add_option("case", case_file, "case file (YAML)")->required();
-  run_cmd->add_option("--out", opt.out_dir, "output directory (default: the case's output.directory)");
+  auto* out_opt = run_cmd->add_option("--out", opt.out_dir,
+                                      "output directory (default: the case's output.directory)");
   run_cmd->add_option("--threads", opt.threads, "OpenMP threads (default: all cores)")
       ->check(CLI::Range(1, 1024));
   run_cmd->add_option("--end-time", end_time, "simulated end time [s], overrides time.end")
       ->check(CLI::PositiveNumber);
-  run_cmd->add_flag("--overwrite", opt.overwrite, "replace an existing porosph output directory");
+  auto* overwrite_flag =
+      run_cmd->add_flag("--overwrite", opt.overwrite, "replace an existing porosph output directory");
+  run_cmd
+      ->add_option("--resume", opt.resume_dir,
+                   "continue the run in this output directory from its last valid checkpoint, "
+                   "appending to its series (with --end-time: extend it)")
+      ->excludes(out_opt)
+      ->excludes(overwrite_flag);
   run_cmd->add_flag("--quiet", opt.quiet, "no progress display");
 
   auto* check_cmd = app.add_subcommand("check", "validate a case and print its particle counts");

@@ -9,3 +9,4 @@ add_test(NAME vtk_readback
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/python/check_vtk_readback.py
                  $<TARGET_FILE:porosph> ${CMAKE_CURRENT_BINARY_DIR}/vtk_readback)
 set_tests_properties(vtk_readback PROPERTIES LABELS unit)
+porosph_test(test_checkpoint test_checkpoint.cpp)

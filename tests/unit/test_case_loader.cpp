@@ -228,6 +228,7 @@ void expect_same_head(const CaseSpec& a, const CaseSpec& b) {
   EXPECT_EQ(a.output.directory, b.output.directory);
   EXPECT_DOUBLE_EQ(a.output.interval, b.output.interval);
   EXPECT_EQ(a.output.vtk, b.output.vtk);
+  EXPECT_DOUBLE_EQ(a.output.checkpoint_interval, b.output.checkpoint_interval);
   EXPECT_DOUBLE_EQ(a.time.end, b.time.end);
 }
 

@@ -9,6 +9,8 @@
 #include <csignal>
 #include <cstdio>
 #include <memory>
+#include <optional>
+#include <utility>
 
 #include "porosph/app/simulation.hpp"
 #include "porosph/core/error.hpp"
@@ -16,6 +18,7 @@
 #include "porosph/core/version.hpp"
 #include "porosph/io/atomic_file.hpp"
 #include "porosph/io/case_loader.hpp"
+#include "porosph/io/checkpoint.hpp"
 #include "porosph/io/csv_writer.hpp"
 #include "porosph/io/vtk_writer.hpp"
 
@@ -27,7 +30,14 @@ namespace {
 
 std::atomic<int> g_stop_signal{0};
 
-extern "C" void on_stop_signal(int sig) { g_stop_signal = sig; }
+/// The first SIGINT/SIGTERM asks the run to stop at the end of the step (checkpoint written);
+/// a second one of the same kind terminates at once (the default action).
+extern "C" void on_stop_signal(int sig) {
+  if (g_stop_signal.exchange(sig) == sig) {
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+  }
+}
 
 /// Installs SIGINT/SIGTERM handlers for the lifetime of a run, restoring the old ones after.
 class StopSignals {
@@ -108,7 +118,8 @@ void prepare_output_dir(const fs::path& dir, bool overwrite) {
           "refusing to delete it",
           dir.string()));
     for (const char* name : {"vtk", "particles.pvd", "walls.vtp", "timeseries.csv",
-                             "summary.json", "case.resolved.yaml"})
+                             "summary.json", kCheckpointFile, kPreviousCheckpointFile,
+                             kDiagnosticCheckpointFile, "case.resolved.yaml"})
       fs::remove_all(dir / name, ec);
   }
   ensure_directory(dir);
@@ -118,7 +129,7 @@ void prepare_output_dir(const fs::path& dir, bool overwrite) {
 struct Snapshots {
   fs::path dir;
   PvdSeries series;
-  int count = 0;
+  std::int64_t count = 0;
 
   void write(const ParticleStore& ps, Real t) {
     const std::string rel = fmt::format("vtk/fluid_{:06d}.vtp", count++);
@@ -126,6 +137,56 @@ struct Snapshots {
     series.add(t, rel);
   }
 };
+
+/// Keeps the newest two checkpoints: the newest is renamed to the previous one, then the new one
+/// is written atomically, so at every instant at least one complete checkpoint exists.
+void save_checkpoint(const fs::path& dir, const Checkpoint& c) {
+  const fs::path cur = dir / kCheckpointFile;
+  std::error_code ec;
+  if (fs::exists(cur, ec)) {
+    fs::rename(cur, dir / kPreviousCheckpointFile, ec);
+    if (ec)
+      throw IoError(fmt::format("cannot rename checkpoint '{}': {}", cur.string(), ec.message()));
+  }
+  write_checkpoint(cur, c);
+}
+
+/// The newest valid checkpoint of this case in `dir` (the previous one if the newest is corrupt).
+/// Throws InputError naming every file tried and why it was rejected.
+Checkpoint load_last_checkpoint(const fs::path& dir, std::uint64_t fingerprint,
+                                const std::string& case_name) {
+  std::vector<std::string> problems;
+  for (const char* name : {kCheckpointFile, kPreviousCheckpointFile}) {
+    const fs::path f = dir / name;
+    std::error_code ec;
+    if (!fs::exists(f, ec)) continue;
+    try {
+      Checkpoint c = read_checkpoint(f);
+      if (c.case_fingerprint != fingerprint) {
+        problems.push_back(fmt::format(
+            "'{}' was written by a different case than '{}' (only time.end, output.directory "
+            "and output.checkpoint_interval may change; the run's own case is '{}')",
+            f.string(), case_name, (dir / "case.resolved.yaml").string()));
+        continue;
+      }
+      if (!problems.empty()) {
+        std::fprintf(stderr, "porosph: warning: %s; resuming from the older '%s'\n",
+                     problems.front().c_str(), f.string().c_str());
+        fs::remove(dir / kCheckpointFile, ec);  // keep the good one as the fallback from now on
+      }
+      log_info("resuming from '{}' at t = {:.9g} s, step {}", f.string(), c.time, c.steps);
+      return c;
+    } catch (const IoError& e) {
+      problems.emplace_back(e.what());
+    }
+  }
+  if (problems.empty())
+    throw InputError(fmt::format("cannot resume: '{}' holds no checkpoint ({})", dir.string(),
+                                 kCheckpointFile));
+  std::string all;
+  for (const auto& p : problems) all += "\n  " + p;
+  throw InputError(fmt::format("cannot resume from '{}': no valid checkpoint:{}", dir.string(), all));
+}
 
 const std::vector<std::string> kSeriesColumns{
     "t", "dt", "step", "ppe_iterations", "ppe_residual", "kinetic_energy", "fluid_volume",
@@ -164,35 +225,94 @@ void write_summary(const fs::path& file, const Simulation& sim, const RunResult&
 
 RunResult run_case(const CaseSpec& spec_in, const RunOptions& opt) {
   CaseSpec spec = spec_in;
+  const bool resuming = !opt.resume_dir.empty();
+  if (resuming && opt.overwrite) throw InputError("--resume and --overwrite exclude each other");
   if (opt.end_time) spec.time.end = *opt.end_time;
-  if (!opt.out_dir.empty()) spec.output.directory = opt.out_dir.string();
+  if (resuming) {
+    spec.output.directory = opt.resume_dir.string();
+  } else if (!opt.out_dir.empty()) {
+    spec.output.directory = opt.out_dir.string();
+  }
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
 
   Simulation sim(spec);  // all input errors surface here, before anything is written
   RunResult result;
   result.out_dir = spec.output.directory;
-  prepare_output_dir(result.out_dir, opt.overwrite);
-  write_file_atomic(result.out_dir / "case.resolved.yaml", case_to_yaml(spec));
-  write_vtp(result.out_dir / "walls.vtp", sim.particles(), ParticleKind::wall, 0.0);
-
-  Snapshots snaps{result.out_dir, PvdSeries(result.out_dir / "particles.pvd")};
-  CsvWriter series(result.out_dir / "timeseries.csv", kSeriesColumns, 1000);
+  const fs::path& dir = result.out_dir;
+  const std::uint64_t fingerprint = case_fingerprint(spec);
   const Real t_end = spec.time.end;
   const Real interval = spec.output.interval;
+  const Real ck_interval = spec.output.checkpoint_interval;
   const Real eps = 1e-9 * std::min(interval, t_end);
-  if (spec.output.vtk) snaps.write(sim.particles(), 0.0);
+
+  Snapshots snaps{dir, PvdSeries(dir / "particles.pvd")};
+  std::optional<CsvWriter> series;
   Real next_out = interval;
+  double ppe_total = 0;
+  if (resuming) {
+    if (!fs::exists(dir / "case.resolved.yaml"))
+      throw InputError(fmt::format("cannot resume: '{}' is not a porosph output folder (no "
+                                   "case.resolved.yaml)",
+                                   dir.string()));
+    Checkpoint c = load_last_checkpoint(dir, fingerprint, spec.source_file);
+    sim.restore(std::move(c.particles), c.time, c.steps, c.max_accel);
+    next_out = c.next_output;
+    ppe_total = c.ppe_iterations_total;
+    snaps.count = c.snapshot_count;
+    if (spec.output.vtk) {
+      // Drop what was written after the checkpoint; what is left must be exactly the
+      // checkpoint's snapshots, so that the series continues without a gap or a duplicate.
+      snaps.series = PvdSeries::resume(dir / "particles.pvd");
+      snaps.series.truncate_after(sim.time());
+      if (static_cast<std::int64_t>(snaps.series.entries().size()) != snaps.count)
+        throw IoError(fmt::format(
+            "cannot resume: '{}' lists {} snapshots up to t = {:.9g} s, the checkpoint {}",
+            snaps.series.file().string(), snaps.series.entries().size(), sim.time(), snaps.count));
+    }
+    series.emplace(dir / "timeseries.csv", kSeriesColumns, 1000,
+                   CsvWriter::Continue{static_cast<std::size_t>(sim.steps())});
+    write_file_atomic(dir / "case.resolved.yaml", case_to_yaml(spec));
+  } else {
+    prepare_output_dir(dir, opt.overwrite);
+    write_file_atomic(dir / "case.resolved.yaml", case_to_yaml(spec));
+    write_vtp(dir / "walls.vtp", sim.particles(), ParticleKind::wall, 0.0);
+    series.emplace(dir / "timeseries.csv", kSeriesColumns, 1000);
+    if (spec.output.vtk) snaps.write(sim.particles(), 0.0);
+  }
+  // Periodic checkpoints at multiples of the interval (the schedule does not touch dt, so a run
+  // with checkpoints takes exactly the steps of one without).
+  auto next_multiple = [&](Real t) { return ck_interval * (std::floor((t + eps) / ck_interval) + 1); };
+  Real next_ckpt = ck_interval > 0 ? next_multiple(sim.time()) : 0.0;
+
+  auto make_checkpoint = [&]() {
+    Checkpoint c;
+    c.time = sim.time();
+    c.steps = sim.steps();
+    c.max_accel = sim.solver().max_accel();
+    c.case_fingerprint = fingerprint;
+    c.next_output = next_out;
+    c.snapshot_count = snaps.count;
+    c.ppe_iterations_total = ppe_total;
+    c.particles = sim.particles();
+    return c;
+  };
+  // The series is flushed first: a checkpoint never refers to rows that are not on disk.
+  std::int64_t checkpoint_step = -1;
+  auto checkpoint_now = [&]() {
+    series->flush();
+    save_checkpoint(dir, make_checkpoint());
+    checkpoint_step = sim.steps();
+  };
 
   StopSignals signals;
   Progress progress(t_end, opt.quiet);
-  double ppe_total = 0;
   std::string status = "completed";
   auto finish = [&](const std::string& st) {
     result.steps = sim.steps();
     result.end_time = sim.time();
     result.wall_seconds = progress.elapsed();
-    series.flush();
-    write_summary(result.out_dir / "summary.json", sim, result, ppe_total, st);
+    series->flush();
+    write_summary(dir / "summary.json", sim, result, ppe_total, st);
   };
   try {
     while (sim.time() < t_end - eps) {
@@ -204,26 +324,46 @@ RunResult run_case(const CaseSpec& spec_in, const RunOptions& opt) {
       const Real cap = std::min(next_out, t_end) - sim.time();
       const StepStats st = sim.step(cap);
       ppe_total += st.ppe_iterations;
-      series.row(series_row(sim, st));
+      series->row(series_row(sim, st));
       if (sim.time() >= next_out - eps) {
         ScopedPhase timer(sim.solver().timers(), Phase::output);
         if (spec.output.vtk) snaps.write(sim.particles(), sim.time());
-        series.flush();
+        series->flush();
         next_out += interval;
+      }
+      if (ck_interval > 0 && sim.time() >= next_ckpt - eps) {
+        ScopedPhase timer(sim.solver().timers(), Phase::output);
+        checkpoint_now();
+        next_ckpt = next_multiple(sim.time());
       }
       progress.update(sim.time(), sim.steps(), st.dt, st.ppe_iterations);
     }
-  } catch (const InstabilityError&) {
+  } catch (const InstabilityError& e) {
     progress.finish();
-    // Keep the state that went wrong for diagnosis, then report.
-    write_vtp(result.out_dir / "vtk/diagnostic_last.vtp", sim.particles(), ParticleKind::fluid,
-              sim.time());
+    // Keep the state that went wrong for diagnosis (never over the last good checkpoint).
+    std::string kept;
+    try {
+      write_vtp(dir / "vtk/diagnostic_last.vtp", sim.particles(), ParticleKind::fluid,
+                sim.time());
+      write_checkpoint(dir / kDiagnosticCheckpointFile, make_checkpoint());
+      kept = fmt::format("state at failure in '{}' and '{}'",
+                         (dir / "vtk/diagnostic_last.vtp").string(),
+                         (dir / kDiagnosticCheckpointFile).string());
+    } catch (const IoError& io) {
+      kept = fmt::format("the state at failure could not be saved: {}", io.what());
+    }
+    const fs::path last = dir / kCheckpointFile;
+    const std::string resume =
+        fs::exists(last) ? fmt::format("last good checkpoint '{}'", last.string())
+                         : std::string("no checkpoint yet (output.checkpoint_interval)");
     finish("unstable");
-    throw;
+    throw InstabilityError(fmt::format("{}\n  {}; {}", e.what(), kept, resume));
   }
   progress.update(sim.time(), sim.steps(), 0.0, 0, true);
   progress.finish();
   if (result.interrupted && spec.output.vtk) snaps.write(sim.particles(), sim.time());
+  // The end (a run may be extended with --resume --end-time) or the signal.
+  if (checkpoint_step != sim.steps()) checkpoint_now();
   finish(status);
   return result;
 }

@@ -14,6 +14,9 @@ struct RunOptions {
   bool overwrite = false;            ///< replace an existing porosph output folder
   int threads = 0;                   ///< OpenMP threads; 0: the runtime's default
   bool quiet = false;                ///< no progress display
+  /// Non-empty: continue the run in this output folder from its last valid checkpoint
+  /// (docs/reliability.md, "Restart"); replaces out_dir; overwrite must be false.
+  std::filesystem::path resume_dir;
 };
 
 struct RunResult {
@@ -24,9 +27,18 @@ struct RunResult {
   std::filesystem::path out_dir;
 };
 
-/// Runs the case. Throws InputError before writing anything if the case cannot be built or the
-/// output folder may not be used; IoError or InstabilityError while running (what was written
-/// stays valid: every file is replaced atomically).
+/// Runs the case, or continues it (options.resume_dir). Throws InputError before writing
+/// anything if the case cannot be built, the output folder may not be used, or no valid
+/// checkpoint of this case is there to resume; IoError or InstabilityError while running (what
+/// was written stays valid: every file is replaced atomically). A checkpoint is written every
+/// output.checkpoint_interval, on SIGINT/SIGTERM and at the end; on instability the failed
+/// state goes to checkpoint_diagnostic.bin and vtk/diagnostic_last.vtp, and checkpoint.bin stays
+/// the last good state.
 RunResult run_case(const CaseSpec& spec, const RunOptions& options);
+
+/// File names inside an output folder.
+inline constexpr const char* kCheckpointFile = "checkpoint.bin";           ///< newest
+inline constexpr const char* kPreviousCheckpointFile = "checkpoint.prev.bin";  ///< the one before
+inline constexpr const char* kDiagnosticCheckpointFile = "checkpoint_diagnostic.bin";
 
 }  // namespace porosph

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "porosph/app/geometry.hpp"
 #include "porosph/core/error.hpp"
@@ -143,10 +144,28 @@ Simulation::Simulation(const CaseSpec& spec)
     : spec_(spec), ps_(particles_from_case(spec)), solver_(solver_params_from_case(spec)) {}
 
 StepStats Simulation::step(Real dt_cap) {
-  StepStats st = solver_.step(ps_, dt_cap, time_);
+  StepStats st;
+  try {
+    st = solver_.step(ps_, dt_cap, time_);
+  } catch (const InstabilityError& e) {
+    // The solver names the particle and the quantity; the run's clock is known here.
+    throw InstabilityError(
+        fmt::format("step {} from t = {:.9g} s: {}", steps_ + 1, time_, e.what()));
+  }
   time_ += st.dt;
   ++steps_;
   return st;
+}
+
+void Simulation::restore(ParticleStore ps, Real time, std::int64_t steps, Real max_accel) {
+  if (ps.size() != ps_.size() || ps.count(ParticleKind::fluid) != ps_.count(ParticleKind::fluid))
+    throw InputError(fmt::format(
+        "saved state has {} particles ({} fluid) but case '{}' builds {} ({} fluid)", ps.size(),
+        ps.count(ParticleKind::fluid), spec_.name, ps_.size(), ps_.count(ParticleKind::fluid)));
+  ps_ = std::move(ps);
+  time_ = time;
+  steps_ = steps;
+  solver_.set_max_accel(max_accel);
 }
 
 FluidTotals Simulation::totals() const {

@@ -25,6 +25,11 @@ class Simulation {
   /// One step of at most dt_cap seconds.
   StepStats step(Real dt_cap);
 
+  /// Continues from a saved state (a restart): replaces the particles, the time, the step count
+  /// and the solver's cross-step state. Throws InputError if the particle count or ids differ
+  /// from the case's (the checkpoint is from another case).
+  void restore(ParticleStore ps, Real time, std::int64_t steps, Real max_accel);
+
   [[nodiscard]] Real time() const { return time_; }
   [[nodiscard]] std::int64_t steps() const { return steps_; }
   [[nodiscard]] ParticleStore& particles() { return ps_; }

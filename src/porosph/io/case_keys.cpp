@@ -147,6 +147,10 @@ std::vector<CaseKeyDoc> output_time_keys() {
        "Output folder; a relative path resolves against the working directory.", "non-empty"},
       {"output.interval", "real", "s", "0.1", "Simulated time between particle snapshots.", "> 0"},
       {"output.vtk", "bool", "-", "true", "Whether .vtp/.pvd particle snapshots are written.", ""},
+      {"output.checkpoint_interval", "real", "s", "0",
+       "Simulated time between restart checkpoints (0: only at the end, on SIGINT/SIGTERM and on "
+       "instability).",
+       ">= 0"},
       {"time", "map", "-", "required", "Simulated time span.", ""},
       {"time.end", "real", "s", "required", "Simulated end time.", "> 0"},
   };

@@ -542,6 +542,7 @@ OutputSpec read_output(const MapReader& m) {
   o.directory = m.get("directory", o.directory);
   o.interval = m.get("interval", o.interval);
   o.vtk = m.get("vtk", o.vtk);
+  o.checkpoint_interval = m.get("checkpoint_interval", o.checkpoint_interval);
   return o;
 }
 
@@ -867,9 +868,11 @@ std::string numerics_yaml(const NumericsSpec& n) {
 }
 
 std::string tail_yaml(const CaseSpec& s) {
-  return fmt::format("output:\n  directory: {}\n  interval: {}\n  vtk: {}\ntime:\n  end: {}\n",
-                     quoted(s.output.directory), num(s.output.interval), bool_text(s.output.vtk),
-                     num(s.time.end));
+  return fmt::format(
+      "output:\n  directory: {}\n  interval: {}\n  vtk: {}\n  checkpoint_interval: {}\n"
+      "time:\n  end: {}\n",
+      quoted(s.output.directory), num(s.output.interval), bool_text(s.output.vtk),
+      num(s.output.checkpoint_interval), num(s.time.end));
 }
 
 }  // namespace

@@ -149,6 +149,7 @@ struct OutputSpec {
   std::string directory = "output";  ///< relative paths resolve against the working directory
   Real interval = 0.1;               ///< simulated time between particle snapshots [s]
   bool vtk = true;                   ///< write .vtp/.pvd particle snapshots
+  Real checkpoint_interval = 0;      ///< simulated time between checkpoints [s]; 0: none periodic
 };
 
 /// time

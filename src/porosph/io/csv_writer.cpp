@@ -4,6 +4,7 @@
 #include <fmt/ranges.h>  // fmt::join (moved here in fmt 11)
 
 #include <cstdio>
+#include <fstream>
 #include <exception>
 #include <utility>
 
@@ -33,6 +34,32 @@ CsvWriter::CsvWriter(std::filesystem::path file, std::vector<std::string> column
   if (flush_every_ == 0)
     throw IoError(fmt::format("CSV '{}': flush_every must be >= 1", file_.string()));
   content_ = fmt::format("{}\n", fmt::join(columns_, ","));
+  write_file_atomic(file_, content_);
+}
+
+CsvWriter::CsvWriter(std::filesystem::path file, std::vector<std::string> columns,
+                     std::size_t flush_every, Continue from)
+    : file_(std::move(file)), columns_(std::move(columns)), flush_every_(flush_every) {
+  check_columns(file_, columns_);
+  if (flush_every_ == 0)
+    throw IoError(fmt::format("CSV '{}': flush_every must be >= 1", file_.string()));
+  std::ifstream in(file_);
+  if (!in) throw IoError(fmt::format("cannot read '{}': no such file or not readable", file_.string()));
+  const std::string header = fmt::format("{}", fmt::join(columns_, ","));
+  std::string line;
+  if (!std::getline(in, line) || line != header)
+    throw IoError(fmt::format("CSV '{}': header '{}' differs from the expected '{}'",
+                              file_.string(), line, header));
+  content_ = header + "\n";
+  while (rows_ < from.keep_rows && std::getline(in, line)) {
+    content_ += line;
+    content_ += '\n';
+    ++rows_;
+  }
+  if (in.bad()) throw IoError(fmt::format("cannot read '{}'", file_.string()));
+  if (rows_ < from.keep_rows)
+    throw IoError(fmt::format("CSV '{}' holds {} rows, fewer than the {} to continue from",
+                              file_.string(), rows_, from.keep_rows));
   write_file_atomic(file_, content_);
 }
 

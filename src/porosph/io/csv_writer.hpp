@@ -25,6 +25,16 @@ class CsvWriter {
   CsvWriter(std::filesystem::path file, std::vector<std::string> columns,
             std::size_t flush_every = 1);
 
+  /// Continues the table of an earlier run (a restart): reads `file`, checks that its header
+  /// is `columns`, keeps its first `keep_rows` data rows, drops the rest and rewrites the file
+  /// at once. Throws IoError if the file cannot be read or written, its header differs, or it
+  /// holds fewer than `keep_rows` rows (rows would be missing: a gap in the series).
+  struct Continue {
+    std::size_t keep_rows;
+  };
+  CsvWriter(std::filesystem::path file, std::vector<std::string> columns, std::size_t flush_every,
+            Continue from);
+
   /// Flushes unwritten rows; a failure here is reported on stderr (destructors cannot throw).
   ~CsvWriter();
 

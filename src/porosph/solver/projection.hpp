@@ -47,6 +47,12 @@ class ProjectionSolver {
   [[nodiscard]] PhaseTimers& timers() { return timers_; }
   [[nodiscard]] const Kernel& kernel() const { return kernel_; }
 
+  /// The solver's only state carried from one step to the next (besides the particles): the
+  /// largest fluid acceleration of the last step [m/s^2], which limits the next dt. Saved in
+  /// checkpoints and restored on resume.
+  [[nodiscard]] Real max_accel() const { return max_accel_; }
+  void set_max_accel(Real a) { max_accel_ = a; }
+
   /// Neighbour list at the current positions (rebuilt; no reordering). For diagnostics, probes.
   void refresh_neighbors(const ParticleStore& ps);
   [[nodiscard]] PairContext pair_context(const ParticleStore& ps) const {

@@ -1,0 +1,310 @@
+// Checkpoint format (round trip, every kind of corruption rejected with its reason) and restart:
+// N steps straight equal N/2 + checkpoint + resume + N/2 bitwise at one thread, for the
+// Simulation alone and for a whole run (run_case --resume), whose series must then continue
+// without a gap or a duplicate.
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <bit>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+
+#include "porosph/app/runner.hpp"
+#include "porosph/app/simulation.hpp"
+#include "porosph/core/error.hpp"
+#include "porosph/io/checkpoint.hpp"
+#include "../test_support.hpp"
+
+namespace porosph {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The tiny tank of tests/python/check_vtk_readback.py: 50 fluid and 108 wall particles.
+const std::string kTank = R"(name: tank
+domain: {min: [-0.05, -0.05], max: [0.15, 0.15]}
+physics: {gravity: [0, -9.81], density: 1000, viscosity: 1.0e-6}
+numerics: {dx: 0.01}
+fluid:
+  - box: {min: [0, 0], max: [0.1, 0.05]}
+    initial_velocity: {type: uniform, value: [0.3, 0.1]}
+walls:
+  - tank: {min: [0, 0], max: [0.1, 0.1], sides: [left, right, bottom]}
+output: {directory: out, interval: 0.005, checkpoint_interval: 0.0075}
+time: {end: 0.02}
+)";
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::path(POROSPH_BINARY_DIR) / "test_checkpoint_tmp" / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string slurp(const fs::path& f) {
+  std::ifstream in(f, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+void spit(const fs::path& f, const std::string& bytes) {
+  std::ofstream(f, std::ios::binary) << bytes;
+}
+
+/// Bitwise equality of two doubles (the restart must reproduce every bit at one thread).
+bool same_bits(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
+
+/// Compares the persistent state of two stores particle by particle, matched by id (slots are
+/// reordered by cell every step).
+void expect_same_state(const ParticleStore& a, const ParticleStore& b) {
+  ASSERT_EQ(a.size(), b.size());
+  std::map<std::int64_t, std::size_t> slot_b;
+  for (std::size_t j = 0; j < b.size(); ++j) slot_b[b.id[j]] = j;
+  int mismatches = 0;
+  for (std::size_t i = 0; i < a.size() && mismatches < 5; ++i) {
+    ASSERT_TRUE(slot_b.count(a.id[i])) << "id " << a.id[i];
+    const std::size_t j = slot_b[a.id[i]];
+    bool same = a.kind[i] == b.kind[j] && same_bits(a.m[i], b.m[j]) &&
+                same_bits(a.p[i], b.p[j]) && same_bits(a.n[i], b.n[j]) && a.zone[i] == b.zone[j];
+    for (int k = 0; k < kDim; ++k)
+      same = same && same_bits(a.r[i][k], b.r[j][k]) && same_bits(a.u[i][k], b.u[j][k]) &&
+             same_bits(a.grad_p[i][k], b.grad_p[j][k]) && same_bits(a.normal[i][k], b.normal[j][k]);
+    if (!same) {
+      ++mismatches;
+      ADD_FAILURE() << "particle id " << a.id[i] << " differs: r (" << a.r[i][0] << ", "
+                    << a.r[i][1] << ") vs (" << b.r[j][0] << ", " << b.r[j][1] << "), p "
+                    << a.p[i] << " vs " << b.p[j];
+    }
+  }
+}
+
+Checkpoint sample_checkpoint() {
+  Simulation sim(test::case_from_yaml(kTank));
+  sim.step(1.0);
+  Checkpoint c;
+  c.time = sim.time();
+  c.steps = sim.steps();
+  c.max_accel = sim.solver().max_accel();
+  c.case_fingerprint = case_fingerprint(sim.spec());
+  c.next_output = 0.005;
+  c.snapshot_count = 1;
+  c.ppe_iterations_total = 17;
+  c.particles = sim.particles();
+  return c;
+}
+
+class Checkpoints : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    threads_ = omp_get_max_threads();
+    omp_set_num_threads(1);
+  }
+  void TearDown() override { omp_set_num_threads(threads_); }
+  int threads_ = 1;
+};
+
+TEST_F(Checkpoints, RoundTripIsExact) {
+  const Checkpoint c = sample_checkpoint();
+  const std::string bytes = encode_checkpoint(c);
+  const Checkpoint d = decode_checkpoint(bytes, "mem");
+  EXPECT_TRUE(same_bits(d.time, c.time));
+  EXPECT_EQ(d.steps, c.steps);
+  EXPECT_TRUE(same_bits(d.max_accel, c.max_accel));
+  EXPECT_EQ(d.case_fingerprint, c.case_fingerprint);
+  EXPECT_TRUE(same_bits(d.next_output, c.next_output));
+  EXPECT_EQ(d.snapshot_count, c.snapshot_count);
+  EXPECT_TRUE(same_bits(d.ppe_iterations_total, c.ppe_iterations_total));
+  expect_same_state(c.particles, d.particles);
+  EXPECT_EQ(encode_checkpoint(d), bytes);  // every field, work fields included
+}
+
+void expect_rejected(const std::string& bytes, const std::string& why) {
+  try {
+    (void)decode_checkpoint(bytes, "ck.bin");
+    ADD_FAILURE() << "accepted; expected: " << why;
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("checkpoint 'ck.bin' is not valid"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(Checkpoints, CorruptionIsRejectedWithItsReason) {
+  const std::string good = encode_checkpoint(sample_checkpoint());
+  std::string flipped = good;
+  flipped[good.size() / 2] ^= 0x10;
+  expect_rejected(flipped, "checksum mismatch");
+  expect_rejected(good.substr(0, good.size() - 100), "does not match the file size");
+  expect_rejected(good.substr(0, 10), "too short");
+  expect_rejected("not a checkpoint at all, just some text", "bad magic");
+  expect_rejected(std::string(), "too short");
+  // A future version, checksum recomputed: refused by version, not by checksum.
+  std::string v2 = good.substr(0, good.size() - 8);
+  v2[8] = 2;
+  const std::uint64_t h = fnv1a64(v2);
+  v2.append(reinterpret_cast<const char*>(&h), 8);
+  expect_rejected(v2, "format version 2 is not supported");
+}
+
+TEST_F(Checkpoints, FieldsAreCheckedAfterTheChecksum) {
+  Checkpoint c = sample_checkpoint();
+  c.particles.id[3] = c.particles.id[4];
+  expect_rejected(encode_checkpoint(c), "ids are not unique");
+  c = sample_checkpoint();
+  c.particles.kind[0] = static_cast<ParticleKind>(7);
+  expect_rejected(encode_checkpoint(c), "unknown kind 7");
+}
+
+TEST_F(Checkpoints, FingerprintIgnoresOnlyWhatAResumeMayChange) {
+  const CaseSpec a = test::case_from_yaml(kTank);
+  CaseSpec b = a;
+  b.time.end = 5;
+  b.output.directory = "elsewhere";
+  b.output.checkpoint_interval = 1;
+  EXPECT_EQ(case_fingerprint(a), case_fingerprint(b));
+  b.physics.viscosity *= 2;
+  EXPECT_NE(case_fingerprint(a), case_fingerprint(b));
+}
+
+TEST_F(Checkpoints, SimulationRestartIsBitwise) {
+  const CaseSpec spec = test::case_from_yaml(kTank);
+  constexpr int kSteps = 12;
+  Simulation straight(spec);
+  for (int s = 0; s < kSteps; ++s) straight.step(1.0);
+
+  Simulation first(spec);
+  for (int s = 0; s < kSteps / 2; ++s) first.step(1.0);
+  Checkpoint c;
+  c.time = first.time();
+  c.steps = first.steps();
+  c.max_accel = first.solver().max_accel();
+  c.particles = first.particles();
+  const fs::path file = scratch("simulation") / "ck.bin";
+  write_checkpoint(file, c);
+
+  Checkpoint back = read_checkpoint(file);
+  Simulation resumed(spec);
+  resumed.restore(std::move(back.particles), back.time, back.steps, back.max_accel);
+  for (int s = 0; s < kSteps / 2; ++s) resumed.step(1.0);
+
+  EXPECT_EQ(resumed.steps(), straight.steps());
+  EXPECT_TRUE(same_bits(resumed.time(), straight.time()));
+  expect_same_state(straight.particles(), resumed.particles());
+}
+
+TEST_F(Checkpoints, RestoreRefusesAnotherCasesParticles) {
+  Simulation sim(test::case_from_yaml(kTank));
+  ParticleStore more = sim.particles();
+  more.push_back(VecD{}, VecD{}, 1.0, ParticleKind::fluid, 99999);
+  EXPECT_THROW(sim.restore(more, 0.0, 0, 0.0), InputError);
+}
+
+RunOptions quiet_run(const fs::path& out) {
+  RunOptions o;
+  o.out_dir = out;
+  o.quiet = true;
+  o.threads = 1;
+  return o;
+}
+
+RunOptions resume_run(const fs::path& out, Real end) {
+  RunOptions o;
+  o.resume_dir = out;
+  o.end_time = end;
+  o.quiet = true;
+  o.threads = 1;
+  return o;
+}
+
+/// The state, series and snapshots of two complete runs are the same bytes (wall-clock times
+/// in summary.json aside).
+void expect_same_output(const fs::path& a, const fs::path& b) {
+  const Checkpoint ca = read_checkpoint(a / kCheckpointFile);
+  const Checkpoint cb = read_checkpoint(b / kCheckpointFile);
+  EXPECT_EQ(ca.steps, cb.steps);
+  EXPECT_TRUE(same_bits(ca.time, cb.time));
+  EXPECT_EQ(ca.snapshot_count, cb.snapshot_count);
+  expect_same_state(ca.particles, cb.particles);
+  EXPECT_EQ(slurp(a / kCheckpointFile), slurp(b / kCheckpointFile));
+  EXPECT_EQ(slurp(a / "timeseries.csv"), slurp(b / "timeseries.csv"));
+  EXPECT_EQ(slurp(a / "particles.pvd"), slurp(b / "particles.pvd"));
+  for (const auto& e : fs::directory_iterator(a / "vtk"))
+    EXPECT_EQ(slurp(e.path()), slurp(b / "vtk" / e.path().filename())) << e.path();
+}
+
+TEST_F(Checkpoints, RunResumeContinuesTheSeriesWithoutGapOrDuplicate) {
+  const CaseSpec spec = test::case_from_yaml(kTank);
+  const fs::path root = scratch("run");
+  const RunResult straight = run_case(spec, quiet_run(root / "straight"));
+  EXPECT_FALSE(straight.interrupted);
+
+  // Half the run (t = 0.01 is an output time, so both runs take the same steps), then resume.
+  RunOptions half = quiet_run(root / "split");
+  half.end_time = 0.01;
+  run_case(spec, half);
+  const RunResult rest = run_case(spec, resume_run(root / "split", spec.time.end));
+  EXPECT_EQ(rest.steps, straight.steps);
+  expect_same_output(root / "straight", root / "split");
+  const auto rows = test::read_csv((root / "split" / "timeseries.csv").string());
+  ASSERT_EQ(rows.size(), static_cast<std::size_t>(straight.steps));
+  for (std::size_t k = 0; k < rows.size(); ++k) EXPECT_EQ(rows[k][2], static_cast<double>(k + 1));
+}
+
+TEST_F(Checkpoints, ResumeFallsBackToThePreviousCheckpointWhenTheNewestIsCorrupt) {
+  const CaseSpec spec = test::case_from_yaml(kTank);
+  const fs::path root = scratch("fallback");
+  run_case(spec, quiet_run(root / "straight"));
+  // Stop at t = 0.015: checkpoints at 0.0075 (previous) and 0.015 (newest), output to 0.015.
+  RunOptions part = quiet_run(root / "split");
+  part.end_time = 0.015;
+  run_case(spec, part);
+  const fs::path newest = root / "split" / kCheckpointFile;
+  std::string bytes = slurp(newest);
+  bytes[bytes.size() / 3] ^= 0x01;
+  spit(newest, bytes);
+  // Resuming from 0.0075 drops the snapshots and rows written after it, then redoes them.
+  run_case(spec, resume_run(root / "split", spec.time.end));
+  expect_same_output(root / "straight", root / "split");
+}
+
+TEST_F(Checkpoints, ResumeRefusesAnotherCaseAndCorruptCheckpoints) {
+  const CaseSpec spec = test::case_from_yaml(kTank);
+  const fs::path root = scratch("refuse");
+  RunOptions part = quiet_run(root / "run");
+  part.end_time = 0.01;
+  run_case(spec, part);
+  CaseSpec other = spec;
+  other.physics.viscosity = 1e-3;
+  try {
+    run_case(other, resume_run(root / "run", 0.02));
+    ADD_FAILURE() << "resumed with another case";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("was written by a different case"), std::string::npos)
+        << e.what();
+  }
+  for (const char* f : {kCheckpointFile, kPreviousCheckpointFile}) {
+    std::string bytes = slurp(root / "run" / f);
+    bytes.resize(bytes.size() - 1);
+    spit(root / "run" / f, bytes);
+  }
+  try {
+    run_case(spec, resume_run(root / "run", 0.02));
+    ADD_FAILURE() << "resumed from truncated checkpoints";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no valid checkpoint"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("does not match the file size"), std::string::npos)
+        << e.what();
+  }
+  fs::remove(root / "run" / kCheckpointFile);
+  fs::remove(root / "run" / kPreviousCheckpointFile);
+  EXPECT_THROW(run_case(spec, resume_run(root / "run", 0.02)), InputError);
+  EXPECT_THROW(run_case(spec, resume_run(root / "nothing_here", 0.02)), InputError);
+}
+
+}  // namespace
+}  // namespace porosph

@@ -10,3 +10,9 @@ add_test(NAME vtk_readback
                  $<TARGET_FILE:porosph> ${CMAKE_CURRENT_BINARY_DIR}/vtk_readback)
 set_tests_properties(vtk_readback PROPERTIES LABELS unit)
 porosph_test(test_checkpoint test_checkpoint.cpp)
+porosph_test(test_reliability test_reliability.cpp)
+# Exit codes, messages, diagnostic files and SIGINT + resume through the command line.
+add_test(NAME cli_reliability
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/python/test_cli_reliability.py
+                 $<TARGET_FILE:porosph> ${CMAKE_CURRENT_BINARY_DIR}/cli_reliability)
+set_tests_properties(cli_reliability PROPERTIES LABELS unit)

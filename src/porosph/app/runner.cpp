@@ -12,6 +12,7 @@
 #include <optional>
 #include <utility>
 
+#include "porosph/app/geometry.hpp"
 #include "porosph/app/simulation.hpp"
 #include "porosph/core/error.hpp"
 #include "porosph/core/log.hpp"
@@ -117,9 +118,10 @@ void prepare_output_dir(const fs::path& dir, bool overwrite) {
           "output directory '{}' is not empty and holds no porosph run (no case.resolved.yaml); "
           "refusing to delete it",
           dir.string()));
-    for (const char* name : {"vtk", "particles.pvd", "walls.vtp", "timeseries.csv",
-                             "summary.json", kCheckpointFile, kPreviousCheckpointFile,
-                             kDiagnosticCheckpointFile, "case.resolved.yaml"})
+    for (const char* name :
+         {"vtk", "particles.pvd", "walls.vtp", "porous_zones.vtp", "timeseries.csv",
+          "summary.json", kCheckpointFile, kPreviousCheckpointFile, kDiagnosticCheckpointFile,
+          "case.resolved.yaml"})
       fs::remove_all(dir / name, ec);
   }
   ensure_directory(dir);
@@ -276,6 +278,7 @@ RunResult run_case(const CaseSpec& spec_in, const RunOptions& opt) {
     prepare_output_dir(dir, opt.overwrite);
     write_file_atomic(dir / "case.resolved.yaml", case_to_yaml(spec));
     write_vtp(dir / "walls.vtp", sim.particles(), ParticleKind::wall, 0.0);
+    write_porous_zones_vtp(dir / "porous_zones.vtp", spec);
     series.emplace(dir / "timeseries.csv", kSeriesColumns, 1000);
     if (spec.output.vtk) snaps.write(sim.particles(), 0.0);
   }
@@ -361,7 +364,10 @@ RunResult run_case(const CaseSpec& spec_in, const RunOptions& opt) {
   }
   progress.update(sim.time(), sim.steps(), 0.0, 0, true);
   progress.finish();
-  if (result.interrupted && spec.output.vtk) snaps.write(sim.particles(), sim.time());
+  // The state at the interrupt, unless the snapshot just written is of it (no duplicate).
+  const auto& written = snaps.series.entries();
+  if (result.interrupted && spec.output.vtk && (written.empty() || written.back().first != sim.time()))
+    snaps.write(sim.particles(), sim.time());
   // The end (a run may be extended with --resume --end-time) or the signal.
   if (checkpoint_step != sim.steps()) checkpoint_now();
   finish(status);

@@ -74,6 +74,84 @@ Real ppe_source_term(const K& k, const PairContext& ctx, const ParticleStore& ps
   return weight * b_density + (1.0 - weight) * divergence_at(k, ctx, ps, i) / dt;
 }
 
+/// The sane band of the summation density rho* of a fluid particle, as multiples of n rho0
+/// (docs/reliability.md): above 1.5 particles have been driven into one another or into a wall
+/// (a compressed lattice of spacing dx/sqrt(1.5) ~ 0.8 dx; the PPE keeps rho* within a few per
+/// cent of n rho0 in a healthy run); below 0.2, on a particle not on the free surface, the
+/// particle has lost its neighbours without being flagged (only possible when
+/// numerics.free_surface_threshold < 0.2).
+constexpr Real kDensityBandLow = 0.2;
+constexpr Real kDensityBandHigh = 1.5;
+
+/// "quantity (x, y)" of the first non-finite persistent field of slot i, or "".
+std::string non_finite_field(const ParticleStore& ps, std::size_t i) {
+  auto bad = [](const VecD& v) { return !std::isfinite(v[0]) || !std::isfinite(v[1]); };
+  if (bad(ps.r[i])) return fmt::format("position r = ({}, {}) m", ps.r[i][0], ps.r[i][1]);
+  if (bad(ps.u[i])) return fmt::format("velocity u = ({}, {}) m/s", ps.u[i][0], ps.u[i][1]);
+  if (!std::isfinite(ps.p[i])) return fmt::format("pressure p = {} Pa", ps.p[i]);
+  if (!std::isfinite(ps.rho[i])) return fmt::format("density rho* = {} kg/m^3", ps.rho[i]);
+  return "";
+}
+
+/// The failure of a PPE solve: the residual, the cap, and the particle with the largest
+/// residual |b - A x| (the worst unknown), with its predicted position and density.
+std::string ppe_failure_message(const PpeResult& res, const SolverParams& p,
+                                const Eigen::SparseMatrix<double, Eigen::RowMajor>& A,
+                                const Eigen::VectorXd& b, const Eigen::VectorXd& x,
+                                const std::vector<std::size_t>& slot_of_row,
+                                const ParticleStore& ps) {
+  std::string msg = fmt::format(
+      "pressure Poisson equation did not converge: relative residual {:.3e} after {} "
+      "iterations (numerics.ppe.tolerance {:.1e}, numerics.ppe.max_iterations {})",
+      res.residual, res.iterations, p.ppe_tolerance, p.ppe_max_iterations);
+  if (!std::isfinite(res.residual)) {
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      const std::string bad = ps.kind[i] == ParticleKind::fluid ? non_finite_field(ps, i) : "";
+      if (!bad.empty())
+        return msg + fmt::format("; non-finite {} on particle id {} (at ({:.6g}, {:.6g}) at the "
+                                 "start of the step)",
+                                 bad, ps.id[i], ps.r0[i][0], ps.r0[i][1]);
+    }
+  }
+  if (A.rows() == 0 || A.rows() != b.size() || A.cols() != x.size()) return msg;
+  const Eigen::VectorXd r = b - A * x;
+  Eigen::Index worst = 0;
+  for (Eigen::Index k = 0; k < r.size(); ++k) {
+    if (!std::isfinite(r[k])) {
+      worst = k;
+      break;
+    }
+    if (std::abs(r[k]) > std::abs(r[worst])) worst = k;
+  }
+  const std::size_t i = slot_of_row[static_cast<std::size_t>(worst)];
+  return msg + fmt::format("; largest residual {:.3e} at particle id {} at ({:.6g}, {:.6g}), "
+                           "rho* = {:.6g} kg/m^3, p = {:.6g} Pa",
+                           r[worst], ps.id[i], ps.r[i][0], ps.r[i][1], ps.rho[i], x[worst]);
+}
+
+/// Why the stable time step fell below dt_min: a non-finite field, or the fastest particle and
+/// the force bound that set it.
+std::string dt_limit_message(const ParticleStore& ps, const SolverParams& p, Real max_accel,
+                             Real dt) {
+  std::string msg = fmt::format("time step {:.3e} s fell below numerics.dt_min {:.3e} s", dt,
+                                p.dt_min);
+  std::size_t fastest = ps.size();
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.kind[i] != ParticleKind::fluid) continue;
+    const std::string bad = non_finite_field(ps, i);
+    if (!bad.empty())
+      return msg + fmt::format(": particle id {} has a non-finite {}", ps.id[i], bad);
+    if (fastest == ps.size() || norm(ps.u[i]) > norm(ps.u[fastest])) fastest = i;
+  }
+  msg += fmt::format(": body force |g| = {:.4g} m/s^2, largest acceleration of the last step "
+                     "{:.4g} m/s^2",
+                     norm(p.gravity), max_accel);
+  if (fastest < ps.size())
+    msg += fmt::format(", fastest particle id {} at ({:.6g}, {:.6g}) with speed {:.4g} m/s",
+                       ps.id[fastest], ps.r[fastest][0], ps.r[fastest][1], norm(ps.u[fastest]));
+  return msg;
+}
+
 }  // namespace
 
 ProjectionSolver::ProjectionSolver(SolverParams params)
@@ -176,12 +254,9 @@ void ProjectionSolver::solve_ppe(ParticleStore& ps, StepStats& st) {
   st.ppe_residual = res.residual;
   st.ppe_singular = ppe_.singular;
   st.unknowns = static_cast<std::size_t>(rows);
-  if (!res.converged) {
-    throw InstabilityError(fmt::format(
-        "pressure Poisson equation did not converge: relative residual {:.3e} after {} "
-        "iterations (numerics.ppe.tolerance {:.1e}, numerics.ppe.max_iterations {})",
-        res.residual, res.iterations, p_.ppe_tolerance, p_.ppe_max_iterations));
-  }
+  if (!res.converged)
+    throw InstabilityError(
+        ppe_failure_message(res, p_, ppe_.A, ppe_.rhs, ppe_x_, ppe_.particle_of_row, ps));
   std::fill(ps.p.begin(), ps.p.end(), 0.0);
   for (Eigen::Index r = 0; r < rows; ++r) ps.p[ppe_.particle_of_row[static_cast<std::size_t>(r)]] = ppe_x_[r];
   extrapolate_wall_pressure(kernel_, pair_context(ps), ps, p_.rho0, p_.gravity);
@@ -269,12 +344,9 @@ void ProjectionSolver::consistent_projection(ParticleStore& ps, Real dt, StepSta
   st.ppe_residual = res.residual;
   st.ppe_singular = csys_.singular;
   st.unknowns = static_cast<std::size_t>(nu);
-  if (!res.converged) {
-    throw InstabilityError(fmt::format(
-        "pressure Poisson equation did not converge: relative residual {:.3e} after {} "
-        "iterations (numerics.ppe.tolerance {:.1e}, numerics.ppe.max_iterations {})",
-        res.residual, res.iterations, p_.ppe_tolerance, p_.ppe_max_iterations));
-  }
+  if (!res.converged)
+    throw InstabilityError(
+        ppe_failure_message(res, p_, csys_.A, rhs, ppe_x_, csys_.slot_of_unknown, ps));
   scatter_consistent_pressure(csys_, ppe_x_, ps);
   const Eigen::VectorXd grad = consistent_gradient(csys_, ppe_x_);
   for_each_particle(csys_.slot_of_fluid.size(), [&](std::size_t f) {
@@ -299,16 +371,23 @@ void ProjectionSolver::diagnostics(ParticleStore& ps, StepStats& st) {
       ps, [&](std::size_t i) { return ps.surface[i] ? 0.0 : std::abs(ps.div_u[i]); });
   for (std::size_t i = 0; i < ps.size(); ++i) {
     if (ps.kind[i] != ParticleKind::fluid) continue;
-    const bool finite = std::isfinite(ps.r[i][0]) && std::isfinite(ps.r[i][1]) &&
-                        std::isfinite(ps.u[i][0]) && std::isfinite(ps.u[i][1]) &&
-                        std::isfinite(ps.p[i]);
-    if (!finite)
-      throw InstabilityError(fmt::format("non-finite value on particle id {} at ({:.6g}, {:.6g})",
-                                         ps.id[i], ps.r0[i][0], ps.r0[i][1]));
+    const std::string bad = non_finite_field(ps, i);
+    if (!bad.empty())
+      throw InstabilityError(fmt::format(
+          "non-finite {} on particle id {} (at ({:.6g}, {:.6g}) at the start of the step)", bad,
+          ps.id[i], ps.r0[i][0], ps.r0[i][1]));
     if (!p_.periodicity.inside(ps.r[i]))
       throw InstabilityError(fmt::format(
           "particle id {} left the domain at ({:.6g}, {:.6g}) with speed {:.4g} m/s", ps.id[i],
           ps.r[i][0], ps.r[i][1], norm(ps.u[i])));
+    const Real rho_ref = ps.n[i] * p_.rho0;
+    if (ps.rho[i] > kDensityBandHigh * rho_ref ||
+        (!ps.surface[i] && ps.rho[i] < kDensityBandLow * rho_ref))
+      throw InstabilityError(fmt::format(
+          "density out of the sane band: particle id {} at ({:.6g}, {:.6g}) has rho* = {:.6g} "
+          "kg/m^3 = {:.3f} n rho0 (band [{}, {}] n rho0{})",
+          ps.id[i], ps.r[i][0], ps.r[i][1], ps.rho[i], ps.rho[i] / rho_ref, kDensityBandLow,
+          kDensityBandHigh, ps.surface[i] ? "" : ", not on the free surface"));
   }
 }
 
@@ -317,8 +396,7 @@ StepStats ProjectionSolver::step(ParticleStore& ps, Real dt_cap, Real time) {
   rebuild_neighbors(ps);
   const Real dt_stable = next_dt(ps);
   if (!(dt_stable >= p_.dt_min))
-    throw InstabilityError(fmt::format("time step {:.3e} s fell below numerics.dt_min {:.3e} s",
-                                       dt_stable, p_.dt_min));
+    throw InstabilityError(dt_limit_message(ps, p_, max_accel_, dt_stable));
   const Real dt = std::min(dt_stable, dt_cap);
   st.dt = dt;
   predictor(ps, dt);

@@ -1,0 +1,212 @@
+// Failures on purpose (docs/reliability.md): each instability stops the run with a message
+// naming the step, the time, the particle id, its position and the quantity; geometry that
+// cannot be filled is refused with its specific message before anything runs. The same
+// failures through the command line (exit codes, diagnostic files) are in
+// tests/python/test_cli_reliability.py.
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <filesystem>
+#include <limits>
+#include <string>
+
+#include "porosph/app/runner.hpp"
+#include "porosph/app/simulation.hpp"
+#include "porosph/core/error.hpp"
+#include "porosph/io/checkpoint.hpp"
+#include "../test_support.hpp"
+
+namespace porosph {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kTank = R"(name: tank
+domain: {min: [-0.05, -0.05], max: [0.15, 0.15]}
+physics: {gravity: [0, -9.81], density: 1000, viscosity: 1.0e-6}
+numerics: {dx: 0.01}
+fluid:
+  - box: {min: [0, 0], max: [0.1, 0.05]}
+walls:
+  - tank: {min: [0, 0], max: [0.1, 0.1], sides: [left, right, bottom]}
+output: {directory: out, interval: 0.01}
+time: {end: 0.02}
+)";
+
+/// kTank with `from` replaced by `to` (exactly once).
+std::string tank_with(const std::string& from, const std::string& to) {
+  std::string s = kTank;
+  const auto at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) s.replace(at, from.size(), to);
+  return s;
+}
+
+class Failures : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    threads_ = omp_get_max_threads();
+    omp_set_num_threads(1);
+  }
+  void TearDown() override { omp_set_num_threads(threads_); }
+  int threads_ = 1;
+};
+
+/// Steps until the run fails; returns the message (fails the test if it does not).
+std::string instability_of(Simulation& sim, int max_steps = 50) {
+  try {
+    for (int s = 0; s < max_steps; ++s) sim.step(1.0);
+  } catch (const InstabilityError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no InstabilityError in " << max_steps << " steps";
+  return "";
+}
+
+void expect_has(const std::string& msg, const std::string& part) {
+  EXPECT_NE(msg.find(part), std::string::npos) << "'" << part << "' missing from: " << msg;
+}
+
+/// The fluid slot of the particle with id `pid`.
+std::size_t slot_of(const ParticleStore& ps, std::int64_t pid) {
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (ps.id[i] == pid) return i;
+  ADD_FAILURE() << "no particle id " << pid;
+  return 0;
+}
+
+/// An interior fluid particle (away from walls and the surface): id of the one nearest (0.05, 0.02).
+std::int64_t interior_id(const ParticleStore& ps) {
+  std::size_t best = 0;
+  Real d = 1e9;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.kind[i] != ParticleKind::fluid) continue;
+    const Real di = norm(ps.r[i] - Vec2{{0.05, 0.02}});
+    if (di < d) d = di, best = i;
+  }
+  return ps.id[best];
+}
+
+TEST_F(Failures, NaNVelocityIsNamed) {
+  Simulation sim(test::case_from_yaml(kTank));
+  sim.step(1.0);
+  const std::int64_t pid = interior_id(sim.particles());
+  sim.particles().u[slot_of(sim.particles(), pid)][1] = std::numeric_limits<Real>::quiet_NaN();
+  const std::string msg = instability_of(sim);
+  expect_has(msg, "step 2 from t = ");
+  expect_has(msg, "non-finite");
+  expect_has(msg, "particle id ");
+  expect_has(msg, "at (");
+}
+
+TEST_F(Failures, HugeBodyForceStopsAtTheTimeStepLimit) {
+  Simulation sim(test::case_from_yaml(tank_with("gravity: [0, -9.81]", "gravity: [0, -1.0e160]")));
+  const std::string msg = instability_of(sim);
+  expect_has(msg, "step 1 from t = 0 s");
+  expect_has(msg, "fell below numerics.dt_min");
+  expect_has(msg, "|g| = inf m/s^2");
+  expect_has(msg, "fastest particle id ");
+}
+
+TEST_F(Failures, ParticleLeavingTheDomainIsNamed) {
+  Simulation sim(test::case_from_yaml(tank_with("gravity: [0, -9.81]", "gravity: [0, -1.0e6]")));
+  const std::string msg = instability_of(sim, 200);
+  expect_has(msg, "from t = ");
+  expect_has(msg, "left the domain at (");
+  expect_has(msg, "particle id ");
+  expect_has(msg, "m/s");
+}
+
+TEST_F(Failures, DensityOutsideTheBandIsNamed) {
+  Simulation sim(test::case_from_yaml(kTank));
+  const std::int64_t pid = interior_id(sim.particles());
+  sim.particles().m[slot_of(sim.particles(), pid)] *= 10;  // rho* ~ 3 rho0 around it
+  const std::string msg = instability_of(sim);
+  expect_has(msg, "step 1 from t = 0 s");
+  expect_has(msg, "density out of the sane band: particle id ");
+  expect_has(msg, "rho* = ");
+  expect_has(msg, "band [0.2, 1.5] n rho0");
+}
+
+TEST_F(Failures, PpeCapIsNamed) {
+  Simulation sim(test::case_from_yaml(tank_with("numerics: {dx: 0.01}",
+                                                "numerics: {dx: 0.01, ppe: {max_iterations: 1}}")));
+  const std::string msg = instability_of(sim);
+  expect_has(msg, "step 1 from t = 0 s");
+  expect_has(msg, "did not converge");
+  expect_has(msg, "numerics.ppe.max_iterations 1");
+  expect_has(msg, "largest residual");
+  expect_has(msg, "at particle id ");
+}
+
+TEST_F(Failures, RunKeepsTheFailedStateAndTheLastGoodCheckpoint) {
+  const fs::path out = fs::path(POROSPH_BINARY_DIR) / "test_reliability_tmp" / "unstable";
+  fs::remove_all(out);
+  CaseSpec spec = test::case_from_yaml(tank_with("gravity: [0, -9.81]", "gravity: [0, -1.0e6]"));
+  spec.output.checkpoint_interval = 2e-4;
+  RunOptions opt;
+  opt.out_dir = out;
+  opt.quiet = true;
+  opt.threads = 1;
+  try {
+    run_case(spec, opt);
+    ADD_FAILURE() << "the run did not fail";
+  } catch (const InstabilityError& e) {
+    expect_has(e.what(), "left the domain");
+    expect_has(e.what(), "diagnostic_last.vtp");
+    expect_has(e.what(), "last good checkpoint");
+  }
+  EXPECT_TRUE(fs::is_regular_file(out / "vtk" / "diagnostic_last.vtp"));
+  const Checkpoint failed = read_checkpoint(out / kDiagnosticCheckpointFile);
+  const Checkpoint good = read_checkpoint(out / kCheckpointFile);
+  EXPECT_LT(good.steps, failed.steps + 1);
+  EXPECT_LE(good.time, failed.time);
+  bool all_inside = true;
+  for (const auto& r : good.particles.r)
+    all_inside = all_inside && r[1] < 0.15 && r[1] > -0.05;
+  EXPECT_TRUE(all_inside) << "the last good checkpoint holds an escaped particle";
+}
+
+// --- geometry that cannot be filled ------------------------------------------------------
+
+std::string input_error_of(const std::string& yaml) {
+  try {
+    Simulation sim(test::case_from_yaml(yaml));
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "accepted:\n" << yaml;
+  return "";
+}
+
+TEST(Geometry, RegionThinnerThanTheSpacingIsRefused) {
+  const std::string msg = input_error_of(
+      tank_with("box: {min: [0, 0], max: [0.1, 0.05]}", "box: {min: [0, 0], max: [0.1, 0.004]}"));
+  expect_has(msg, "test-case.yaml:6: fluid[0]");
+  expect_has(msg, "region holds no fluid particle at dx = 0.01");
+}
+
+TEST(Geometry, ZeroAreaWallBoxIsRefused) {
+  const std::string msg = input_error_of(
+      tank_with("bottom]}\n", "bottom]}\n  - box: {min: [0.12, 0], max: [0.1204, 0.1]}\n"));
+  expect_has(msg, "walls[1]");
+  expect_has(msg, "region holds no wall particle");
+}
+
+TEST(Geometry, WallsOverlappingFluidAreRefused) {
+  const std::string msg = input_error_of(
+      tank_with("bottom]}\n", "bottom]}\n  - box: {min: [0.02, 0.0], max: [0.05, 0.03]}\n"));
+  expect_has(msg, "fluid[0] overlaps walls[1]");
+  expect_has(msg, "closer than dx/2; regions must not overlap");
+}
+
+TEST(Geometry, FluidOutsideTheDomainIsRefused) {
+  const std::string msg = input_error_of(
+      tank_with("box: {min: [0, 0], max: [0.1, 0.05]}", "box: {min: [0, 0], max: [0.1, 0.2]}"));
+  expect_has(msg, "fluid[0]");
+  expect_has(msg, "lies outside the domain");
+}
+
+}  // namespace
+}  // namespace porosph

@@ -47,3 +47,18 @@ test-asan: deps
 
 clean:
 	rm -rf $(BUILD) $(BUILD)-bench $(BUILD)-asan
+
+# libFuzzer on the case-file loader under ASan + UBSan (clang from Debian, installed here if
+# missing; not part of `make test`). New inputs go to $(BUILD)-fuzz/corpus, seeds are read from
+# tests/fuzz/corpus. FUZZ_TIME seconds (default 600).
+FUZZ_TIME ?= 600
+.PHONY: fuzz
+fuzz: deps
+	@command -v clang++ > /dev/null || { [ "$$(id -u)" -eq 0 ] && S= || S=sudo; \
+	  $$S apt-get update -qq && $$S apt-get install -y -qq --no-install-recommends clang; }
+	@cmake -S . -B $(BUILD)-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DPOROSPH_BUILD_FUZZ=ON -DPOROSPH_BUILD_TESTS=OFF -DPOROSPH_WERROR=OFF > /dev/null
+	@cmake --build $(BUILD)-fuzz -j $(JOBS) --target fuzz_case_loader
+	@mkdir -p $(BUILD)-fuzz/corpus
+	$(BUILD)-fuzz/tests/fuzz/fuzz_case_loader -max_total_time=$(FUZZ_TIME) -timeout=10 \
+	  -rss_limit_mb=2048 -print_final_stats=1 $(BUILD)-fuzz/corpus tests/fuzz/corpus

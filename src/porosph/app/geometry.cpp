@@ -1,8 +1,13 @@
 #include "porosph/app/geometry.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+
+#include "porosph/io/atomic_file.hpp"
 
 namespace porosph {
 
@@ -129,6 +134,59 @@ std::vector<WallPoint> wall_particles(const WallRegionSpec& w, Real dx, int laye
     }
   }
   return out;
+}
+
+void write_porous_zones_vtp(const std::filesystem::path& file, const CaseSpec& spec) {
+  if (spec.porous.empty()) return;
+  std::vector<std::vector<Vec2>> outlines;
+  for (const auto& z : spec.porous) {
+    if (const auto* b = std::get_if<BoxShape>(&z.shape)) {
+      outlines.push_back({b->lo, Vec2{{b->hi[0], b->lo[1]}}, b->hi, Vec2{{b->lo[0], b->hi[1]}}});
+    } else {
+      outlines.push_back(std::get<PolygonShape>(z.shape).vertices);
+    }
+  }
+  std::size_t points = 0;
+  for (const auto& o : outlines) points += o.size();
+  std::string pos, conn, offs, zone, por, kp, cf;
+  std::size_t next = 0, end = 0;
+  for (std::size_t k = 0; k < outlines.size(); ++k) {
+    for (const auto& v : outlines[k]) pos += fmt::format("{:.9g} {:.9g} 0 ", v[0], v[1]);
+    const std::size_t first = next;
+    for (std::size_t j = 0; j < outlines[k].size(); ++j) conn += fmt::format("{} ", next++);
+    conn += fmt::format("{} ", first);  // closed: back to the first vertex
+    end += outlines[k].size() + 1;
+    offs += fmt::format("{} ", end);
+    const auto& z = spec.porous[k];
+    zone += fmt::format("{} ", k);
+    por += fmt::format("{:.9g} ", z.porosity);
+    kp += fmt::format("{:.9g} ", z.kp);
+    cf += fmt::format("{:.9g} ", z.cf);
+  }
+  const std::string xml = fmt::format(
+      R"(<?xml version="1.0"?>
+<VTKFile type="PolyData" version="1.0" byte_order="LittleEndian">
+  <PolyData>
+    <Piece NumberOfPoints="{}" NumberOfVerts="0" NumberOfLines="{}" NumberOfStrips="0" NumberOfPolys="0">
+      <Points>
+        <DataArray type="Float64" NumberOfComponents="3" format="ascii">{}</DataArray>
+      </Points>
+      <Lines>
+        <DataArray type="Int64" Name="connectivity" format="ascii">{}</DataArray>
+        <DataArray type="Int64" Name="offsets" format="ascii">{}</DataArray>
+      </Lines>
+      <CellData Scalars="porosity">
+        <DataArray type="Int32" Name="zone" format="ascii">{}</DataArray>
+        <DataArray type="Float64" Name="porosity" format="ascii">{}</DataArray>
+        <DataArray type="Float64" Name="kp_given" format="ascii">{}</DataArray>
+        <DataArray type="Float64" Name="cf_given" format="ascii">{}</DataArray>
+      </CellData>
+    </Piece>
+  </PolyData>
+</VTKFile>
+)",
+      points, outlines.size(), pos, conn, offs, zone, por, kp, cf);
+  write_file_atomic(file, xml);
 }
 
 Vec2 tilted_gravity(const Vec2& g, Real slope) {

@@ -1,6 +1,7 @@
 #pragma once
 // Turning the case's regions into particles: lattice filling of boxes and polygons, tank walls.
 
+#include <filesystem>
 #include <vector>
 
 #include "porosph/io/case_spec.hpp"
@@ -27,6 +28,12 @@ struct WallPoint {
 /// layers of a tank laid outside its inner rectangle on the chosen sides (normal toward the
 /// inside of the tank; corner blocks get the diagonal).
 [[nodiscard]] std::vector<WallPoint> wall_particles(const WallRegionSpec& w, Real dx, int layers);
+
+/// Writes the outlines of the case's porous zones as closed VTK polylines (PolyData .vtp), one
+/// cell per zone, with the cell data zone (index), porosity, kp [m^2] and cf [-], so that
+/// ParaView shows the zones over the particles. Writes nothing if the case has no zone.
+/// Throws IoError on a write failure.
+void write_porous_zones_vtp(const std::filesystem::path& file, const CaseSpec& spec);
 
 /// Gravity rotated toward +x by the channel slope angle atan(S).
 [[nodiscard]] Vec2 tilted_gravity(const Vec2& g, Real slope);

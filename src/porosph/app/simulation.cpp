@@ -25,16 +25,85 @@ VecD initial_velocity(const InitialVelocitySpec& iv, const Vec2& x) {
                iv.amplitude * std::sin(k * x[0]) * std::cos(k * x[1])}};
 }
 
+PorousOutline outline_of(const Shape& s) {
+  if (const auto* b = std::get_if<BoxShape>(&s))
+    return PorousOutline{{b->lo, Vec2{{b->hi[0], b->lo[1]}}, b->hi, Vec2{{b->lo[0], b->hi[1]}}}};
+  return PorousOutline{std::get<PolygonShape>(s).vertices};
+}
+
 PorousZone zone_parameters(const PorousZoneSpec& z) {
+  PorousZone out;
   switch (z.closure) {
     case PorousClosure::direct:
-      return PorousZone{z.porosity, z.kp, z.cf};
+      out = PorousZone{z.porosity, z.kp, z.cf, {}};
+      break;
     case PorousClosure::engelund:
-      return porous_zone_engelund(z.porosity, z.d50, z.alpha, z.beta);
+      out = porous_zone_engelund(z.porosity, z.d50, z.alpha, z.beta);
+      break;
     case PorousClosure::wu2020:
+      out = porous_zone_wu2020(z.porosity, z.d50);
       break;
   }
-  return porous_zone_wu2020(z.porosity, z.d50);
+  out.outline = outline_of(z.shape);
+  return out;
+}
+
+PorosityFieldParams porosity_field_of(const CaseSpec& spec) {
+  // The interface layer is two particle spacings wide, centred on the zone boundary (METHOD.md
+  // §2, Wu et al. 2020 §3.3.2).
+  return PorosityFieldParams{spec.numerics.dx, spec.domain.lo, spec.domain.hi,
+                             spec.domain.periodic};
+}
+
+/// Fluid particle positions of fluid region `fs` (docs/porous.md §4): outside every porous zone
+/// the dx lattice; inside zone z a lattice of spacing ~dx / sqrt(n_z) laid over the overlap of
+/// the zone and the region, its spacing fitted per axis so that whole cells fill the overlap's
+/// bounding box (a periodic zone then tiles its period). Every particle keeps the mass rho0 dx^2,
+/// so the number density is n_z / dx^2 and the summation density n_z rho0.
+std::vector<Vec2> fluid_positions(const CaseSpec& spec, const FluidRegionSpec& fs) {
+  const Real dx = spec.numerics.dx;
+  auto in_zone = [&](const Vec2& x) {
+    for (const auto& z : spec.porous)
+      if (z.porosity < 1.0 && shape_contains(z.shape, x)) return true;
+    return false;
+  };
+  std::vector<Vec2> pts;
+  for (const auto& x : fill_shape(fs.shape, dx))
+    if (!in_zone(x)) pts.push_back(x);
+  const BoxShape fb = shape_bounds(fs.shape);
+  for (std::size_t zi = 0; zi < spec.porous.size(); ++zi) {
+    const auto& z = spec.porous[zi];
+    if (z.porosity >= 1.0) continue;
+    const BoxShape zb = shape_bounds(z.shape);
+    BoxShape box;
+    for (int k = 0; k < 2; ++k) {
+      box.lo[k] = std::max(fb.lo[k], zb.lo[k]);
+      box.hi[k] = std::min(fb.hi[k], zb.hi[k]);
+    }
+    if (box.hi[0] <= box.lo[0] || box.hi[1] <= box.lo[1]) continue;
+    const Real s = dx / std::sqrt(z.porosity);
+    std::array<long, 2> cells{};
+    std::array<Real, 2> step{};
+    for (int k = 0; k < 2; ++k) {
+      const Real len = box.hi[k] - box.lo[k];
+      cells[static_cast<std::size_t>(k)] = std::max(1L, std::lround(len / s));
+      step[static_cast<std::size_t>(k)] = len / static_cast<Real>(cells[static_cast<std::size_t>(k)]);
+    }
+    for (long j = 0; j < cells[1]; ++j) {
+      for (long i = 0; i < cells[0]; ++i) {
+        const Vec2 x{{box.lo[0] + (static_cast<Real>(i) + 0.5) * step[0],
+                      box.lo[1] + (static_cast<Real>(j) + 0.5) * step[1]}};
+        if (!shape_contains(fs.shape, x) || !shape_contains(z.shape, x)) continue;
+        // A point in the overlap of two zones belongs to the first zone that holds it.
+        bool earlier = false;
+        for (std::size_t zk = 0; zk < zi; ++zk)
+          if (spec.porous[zk].porosity < 1.0 && shape_contains(spec.porous[zk].shape, x))
+            earlier = true;
+        if (!earlier) pts.push_back(x);
+      }
+    }
+  }
+  return pts;
 }
 
 /// Throws if a fluid particle lies closer than dx/2 to another particle of another region: the
@@ -92,6 +161,7 @@ SolverParams solver_params_from_case(const CaseSpec& spec) {
   p.periodicity.hi = spec.domain.hi;
   p.periodicity.periodic = spec.domain.periodic;
   for (const auto& z : spec.porous) p.porous_zones.push_back(zone_parameters(z));
+  p.porosity_field = porosity_field_of(spec);
   return p;
 }
 
@@ -126,13 +196,31 @@ ParticleStore particles_from_case(const CaseSpec& spec) {
   }
   for (std::size_t f = 0; f < spec.fluid.size(); ++f) {
     const auto& fs = spec.fluid[f];
-    const auto pts = fill_shape(fs.shape, dx);
+    const auto pts = fluid_positions(spec, fs);
     if (pts.empty())
       throw InputError(fmt::format("{}: region holds no fluid particle at dx = {:.6g}",
                                    where(spec, fs.where), dx));
     for (const auto& x : pts)
       add(x, initial_velocity(fs.initial_velocity, x), ParticleKind::fluid, fs.where.path,
           fs.where);
+  }
+  if (!spec.porous.empty()) {
+    std::vector<PorousZone> zones;
+    for (const auto& z : spec.porous) zones.push_back(zone_parameters(z));
+    const PorosityFieldParams fp = porosity_field_of(spec);
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      const PorositySample s = porosity_at(zones, ps.r[i], fp);
+      ps.n[i] = s.n;
+      if (ps.kind[i] == ParticleKind::fluid) {
+        ps.zone[i] = s.zone;
+        continue;
+      }
+      // A wall inside a zone (the bed under a porous layer) stays on the dx lattice but takes
+      // the apparent density n rho0 of the pore water beside it, mass n rho0 dx^2: its volume
+      // m / (n rho0) is still dx^2, and the fluid next to it sums to n rho0, not to a mix of
+      // rho0 and n rho0 (docs/porous.md §4).
+      ps.m[i] = s.n * mass;
+    }
   }
   if (ps.count(ParticleKind::fluid) == 0)
     throw InputError(fmt::format("{}: the case has no fluid particles", spec.source_file));

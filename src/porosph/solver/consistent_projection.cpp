@@ -91,6 +91,14 @@ GradientRow gradient_row(const K& k, const ConsistentInput& in, const Consistent
   // The pressure acts on the water with its real density (incompressible): 1 / (n rho0), not
   // 1 / rho*, which near a free surface is far below rho0 (METHOD.md §2).
   const Real rho_i = ps.n[i] * in.rho0;
+  // The sums below, with the apparent densities n rho0 of a porous region, give
+  // grad p / (n_i rho0); the pore water feels grad p / rho0 (docs/porous.md §5): the row is
+  // scaled by n_i, exactly 1 in clear water. Then D = G^T M makes D u ~ -V div(n u).
+  const Real n_i = ps.n[i];
+  auto scale_by_porosity = [&] {
+    for (auto& t : row.terms) t.second = n_i * t.second;
+    row.constant = n_i * row.constant;
+  };
   VecD self{};
   auto add = [&](std::size_t slot, const VecD& w) {
     const std::int32_t u = sys.unknown_of[slot];
@@ -112,6 +120,7 @@ GradientRow gradient_row(const K& k, const ConsistentInput& in, const Consistent
     });
     add(i, self);
     merge_columns(row);
+    scale_by_porosity();
     return row;
   }
   for_each_neighbor(in.ctx, i, [&](std::size_t j, const VecD& r_ij, Real r) {
@@ -134,6 +143,7 @@ GradientRow gradient_row(const K& k, const ConsistentInput& in, const Consistent
     for (auto& t : row.terms) t.second = B.solve(t.second);
     row.constant = B.solve(row.constant);
   }
+  scale_by_porosity();
   return row;
 }
 
@@ -209,7 +219,22 @@ void assemble_consistent(const ConsistentInput& in, ConsistentSystem& sys) {
         in.symmetric ? in.ps.m[i] : in.ps.m[i] / in.ps.rho[i];
   }
   sys.D = sys.G.transpose() * vol.asDiagonal();
-  sys.A = (sys.D * sys.G).pruned();
+  sys.s = Eigen::VectorXd::Ones(static_cast<Eigen::Index>(2 * nf));
+  bool scaled = false;
+  if (in.drag_scale != nullptr) {
+    for (std::size_t f = 0; f < nf; ++f) {
+      const Real s = (*in.drag_scale)[sys.slot_of_fluid[f]];
+      sys.s[static_cast<Eigen::Index>(2 * f)] = sys.s[static_cast<Eigen::Index>(2 * f + 1)] = s;
+      scaled = scaled || s != 1.0;
+    }
+  }
+  if (scaled) {
+    const Eigen::VectorXd vol_s = vol.cwiseProduct(sys.s);
+    const Eigen::SparseMatrix<double, Eigen::RowMajor> DS = sys.G.transpose() * vol_s.asDiagonal();
+    sys.A = (DS * sys.G).pruned();
+  } else {
+    sys.A = (sys.D * sys.G).pruned();
+  }
   sys.penalty_rhs = Eigen::VectorXd::Zero(sys.A.rows());
   if (in.walls_solved) add_wall_penalty(in, sys);
   sys.singular = std::none_of(sys.slot_of_fluid.begin(), sys.slot_of_fluid.end(),
@@ -224,7 +249,8 @@ Eigen::VectorXd consistent_rhs(const ConsistentSystem& sys, const ParticleStore&
     u[static_cast<Eigen::Index>(2 * f)] = ps.u[sys.slot_of_fluid[f]][0];
     u[static_cast<Eigen::Index>(2 * f + 1)] = ps.u[sys.slot_of_fluid[f]][1];
   }
-  Eigen::VectorXd rhs = sys.D * ((div_weight / dt) * u - sys.c);
+  // D S c = D (s o c): S is diagonal (exactly 1 in clear water).
+  Eigen::VectorXd rhs = sys.D * ((div_weight / dt) * u - sys.s.cwiseProduct(sys.c));
   for (std::size_t k = 0; k < sys.slot_of_unknown.size(); ++k)
     rhs[static_cast<Eigen::Index>(k)] += extra_source[sys.slot_of_unknown[k]];
   rhs += sys.penalty_rhs;

@@ -38,6 +38,7 @@ struct ConsistentSystem {
   std::vector<std::size_t> slot_of_unknown;
   Eigen::SparseMatrix<double, Eigen::RowMajor> G;  ///< (2 n_fluid) x n_unknown [1/(kg/m^3 m)]
   Eigen::VectorXd c;                               ///< (2 n_fluid): G's affine part
+  Eigen::VectorXd s;  ///< (2 n_fluid): drag factor S of the corrector u = u* - dt S (G p + c)
   Eigen::SparseMatrix<double, Eigen::RowMajor> D;  ///< n_unknown x (2 n_fluid)
   Eigen::SparseMatrix<double, Eigen::RowMajor> A;  ///< D G
   Eigen::VectorXd rhs;
@@ -62,18 +63,21 @@ struct ConsistentInput {
   bool symmetric = true;
   /// Weight of the wall regularisation relative to the mean diagonal of D G.
   Real wall_penalty = 0.1;
+  /// Per slot, the semi-implicit drag factor s_i of the step (docs/porous.md §5); the corrector
+  /// is u = u* - dt S (G p + c), so A = D S G. nullptr: S = I.
+  const std::vector<Real>* drag_scale = nullptr;
 };
 
-/// Builds G, c, D and A = D G at the current positions.
+/// Builds G, c, D and A = D S G at the current positions.
 void assemble_consistent(const ConsistentInput& in, ConsistentSystem& sys);
 
-/// Right-hand side of D G p = div_weight D u* / dt - D c + b, with u* = ps.u and b_i
+/// Right-hand side of D S G p = div_weight D u* / dt - D S c + b, with u* = ps.u and b_i
 /// (extra_source, per slot) on the unknowns.
 Eigen::VectorXd consistent_rhs(const ConsistentSystem& sys, const ParticleStore& ps, Real dt,
                                Real div_weight, const std::vector<Real>& extra_source);
 
-/// Pressure gradient / rho on every fluid particle (fluid order, 2 per particle) for the
-/// interior pressures x.
+/// Pressure gradient / rho0 on every fluid particle (fluid order, 2 per particle) for the
+/// interior pressures x (without the drag factor S).
 Eigen::VectorXd consistent_gradient(const ConsistentSystem& sys, const Eigen::VectorXd& x);
 
 /// Writes the pressures into ps.p: x on unknowns, 0 on the free surface, the extrapolation on

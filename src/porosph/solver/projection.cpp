@@ -201,6 +201,7 @@ void ProjectionSolver::predictor(ParticleStore& ps, Real dt) {
     });
   });
   // Update after all accelerations are known (the viscous term reads neighbours' velocities).
+  drag_scale_.assign(ps.size(), 1.0);
   for_each_particle(ps.size(), [&](std::size_t i) {
     if (ps.kind[i] != ParticleKind::fluid) return;
     Real a = 0, b = 0;
@@ -208,10 +209,23 @@ void ProjectionSolver::predictor(ParticleStore& ps, Real dt) {
       const PorousZone& z = p_.porous_zones[static_cast<std::size_t>(ps.zone[i])];
       a = darcy_coefficient(z, ps.n[i], p_.nu);
       b = forchheimer_coefficient(z, ps.n[i]);
+      drag_scale_[i] = 1.0 / (1.0 + dt * (a + b * norm(ps.u0[i])));
     }
     ps.u[i] = semi_implicit_drag(ps.u0[i], accel_[i], dt, a, b);
     ps.r[i] = ps.r0[i] + dt * ps.u[i];
     p_.periodicity.wrap(ps.r[i]);
+  });
+  // The projection works at r*: reference density n(r*) rho0, free surface, gradient factor.
+  update_porosity(ps);
+}
+
+void ProjectionSolver::update_porosity(ParticleStore& ps) const {
+  if (p_.porous_zones.empty()) return;
+  for_each_particle(ps.size(), [&](std::size_t i) {
+    if (ps.kind[i] != ParticleKind::fluid) return;
+    const PorositySample s = porosity_at(p_.porous_zones, ps.r[i], p_.porosity_field);
+    ps.n[i] = s.n;
+    ps.zone[i] = s.zone;
   });
 }
 
@@ -285,13 +299,16 @@ void ProjectionSolver::corrector(ParticleStore& ps, Real dt) {
       });
       // Renormalise where the matrix is well conditioned (not for near-isolated particles).
       if (p_.pressure_gradient == PressureGradientKind::corrected && M.det() > 0.25) g = M.solve(g);
-      grad[i] = g;
+      // The sums above give grad p / (n rho0); the pore water feels grad p / rho0
+      // (docs/porous.md §5): scale by n_i (exactly 1 in clear water).
+      grad[i] = ps.n[i] * g;
     });
   });
   for_each_particle(ps.size(), [&](std::size_t i) {
     if (ps.kind[i] != ParticleKind::fluid) return;
-    ps.u[i] -= dt * grad[i];
-    ps.grad_p[i] = ps.rho[i] * grad[i];
+    // Pressure implicit with the drag: v = (v + dt (f - grad p / rho0)) / (1 + dt (a + b|v|)).
+    ps.u[i] -= (dt * drag_scale_[i]) * grad[i];
+    ps.grad_p[i] = ps.rho[i] * grad[i] / ps.n[i];
   });
   advance_positions(ps, dt);
 }
@@ -312,6 +329,7 @@ void ProjectionSolver::consistent_projection(ParticleStore& ps, Real dt, StepSta
   {
     ScopedPhase timer(timers_, Phase::ppe_assembly);
     ConsistentInput in{ps, ctx, kernel_, p_.rho0, p_.gravity};
+    in.drag_scale = &drag_scale_;
     in.symmetric = p_.pressure_gradient == PressureGradientKind::symmetric;
     assemble_consistent(in, csys_);
     // Density-invariant part (Shao & Lo 2003): (n rho0 - rho*) / (n rho0 dt^2).
@@ -352,8 +370,8 @@ void ProjectionSolver::consistent_projection(ParticleStore& ps, Real dt, StepSta
   for_each_particle(csys_.slot_of_fluid.size(), [&](std::size_t f) {
     const std::size_t i = csys_.slot_of_fluid[f];
     const VecD g{{grad[static_cast<Eigen::Index>(2 * f)], grad[static_cast<Eigen::Index>(2 * f + 1)]}};
-    ps.u[i] -= dt * g;
-    ps.grad_p[i] = ps.rho[i] * g;
+    ps.u[i] -= (dt * drag_scale_[i]) * g;
+    ps.grad_p[i] = ps.rho[i] * g / ps.n[i];
   });
   advance_positions(ps, dt);
 }
@@ -399,6 +417,7 @@ StepStats ProjectionSolver::step(ParticleStore& ps, Real dt_cap, Real time) {
     throw InstabilityError(dt_limit_message(ps, p_, max_accel_, dt_stable));
   const Real dt = std::min(dt_stable, dt_cap);
   st.dt = dt;
+  update_porosity(ps);  // n(r_n) for the drag of the predictor
   predictor(ps, dt);
   density_and_surface(ps, st);
   if (p_.ppe_operator == PpeOperatorKind::consistent) {

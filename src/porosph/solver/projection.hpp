@@ -88,6 +88,12 @@ class ProjectionSolver {
   Real max_accel_ = 0;  ///< largest fluid acceleration of the last step, for the force limit
   std::vector<VecD> accel_;
   std::vector<VecD> r_at_build_;  ///< positions at the last neighbour-list build
+  /// Per slot, the semi-implicit drag factor s_i = 1 / (1 + dt (a_i + b_i |v_i|)) of this step
+  /// (1 in clear water and on walls); the corrector scales the pressure acceleration by it, so
+  /// that pressure and drag are implicit together (docs/porous.md §5).
+  std::vector<Real> drag_scale_;
+  /// ps.n and ps.zone of fluid particles from the porosity field at the current positions.
+  void update_porosity(ParticleStore& ps) const;
 };
 
 }  // namespace porosph

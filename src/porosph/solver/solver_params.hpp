@@ -34,7 +34,8 @@ struct SolverParams {
   bool shifting = false;
   Real shifting_coefficient = 2.0;
   Periodicity periodicity;
-  std::vector<PorousZone> porous_zones;  ///< resistance parameters per zone id
+  std::vector<PorousZone> porous_zones;  ///< resistance parameters and outline per zone id
+  PorosityFieldParams porosity_field;    ///< interface width and periodic axes of n(x)
 
   [[nodiscard]] Real eta2() const { return 0.01 * h * h; }  ///< (0.1 h)^2, paper eq. 5-6
   [[nodiscard]] Kernel make_kernel() const {

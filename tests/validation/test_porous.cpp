@@ -1,0 +1,269 @@
+// Porous zones (issue 3, docs/porous.md): the pore-velocity formulation against analytic flows.
+//
+//  - Darcy-Forchheimer column (METHOD.md §7): a fully porous periodic box under a body force g_x
+//    reaches the steady pore velocity v = (-a + sqrt(a^2 + 4 b g_x)) / (2 b), a = nu n / Kp,
+//    b = Cf n^2 / sqrt(Kp), within 1 %, linear-dominated, quadratic-dominated and mixed.
+//  - Brinkman channel: plates at y = 0, H, porous everywhere, body force G: the pore-velocity
+//    profile within 3 % (relative L2) of Guo & Zhao (2002) as tabulated in
+//    shared/validation/analytical (eps = 1, nu_e = nu; the table is checked against its closed
+//    form, which is then evaluated at the particles). Our steady pore-velocity equation
+//    0 = G + nu v'' - (nu n / Kp) v is that table's with K = Kp / n, so Kp = n Da H^2 and
+//    v / (G H^2 / nu) is the table's column (docs/porous.md §7).
+//  - Hydrostatic tank with a porous layer on its bed: at rest, with p = rho0 g (H - y) inside the
+//    layer (not n rho0 g (H - y)): slope and level within 3 %. Inviscid water (nu = 1e-6) with the
+//    consistent projection and the renormalised gradient, the clear-water tank's still-water
+//    scheme (test_hydrostatic.cpp), whose hydrostatic field is an exact discrete solution.
+//
+// Porosity 0.64 (lattice spacing dx / 0.8 = 1.25 dx inside the zone) tiles the periodic boxes
+// exactly; the tank uses the Liu et al. (1999) rock, n = 0.49, d50 = 15.9 mm (wu2020 closure).
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "../test_support.hpp"
+#include "porosph/app/simulation.hpp"
+
+namespace porosph {
+namespace {
+
+void run_until(Simulation& sim, Real t_end) {
+  while (sim.time() < t_end - 1e-12) sim.step(t_end - sim.time());
+}
+
+// ---------------------------------------------------------------------------------------------
+// Darcy-Forchheimer column
+
+struct ColumnParam {
+  std::string name;
+  Real kp, cf, gx, t_end;
+};
+
+class DarcyForchheimerColumn : public ::testing::TestWithParam<ColumnParam> {};
+
+TEST_P(DarcyForchheimerColumn, ReachesAnalyticPoreVelocity) {
+  const ColumnParam& c = GetParam();
+  constexpr Real kN = 0.64, kNu = 1.0e-6;
+  const CaseSpec spec = test::case_from_yaml(fmt::format(R"(
+name: darcy_forchheimer_column
+domain: {{min: [0, 0], max: [0.1, 0.1], periodic: [true, true]}}
+physics: {{gravity: [{}, 0], density: 1000, viscosity: {}}}
+numerics: {{dx: 0.01, dt_max: 2.0e-3, ppe: {{operator: shao_lo}}}}
+fluid:
+  - box: {{min: [0, 0], max: [0.1, 0.1]}}
+porous:
+  - box: {{min: [0, 0], max: [0.1, 0.1]}}
+    porosity: {}
+    closure: direct
+    kp: {}
+    cf: {}
+time: {{end: 1.0}}
+)",
+                                                         c.gx, kNu, kN, c.kp, c.cf));
+  Simulation sim(spec);
+  const auto& ps = sim.particles();
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    ASSERT_DOUBLE_EQ(ps.n[i], kN) << "the periodic zone has no interface";
+    ASSERT_EQ(ps.zone[i], 0);
+  }
+  run_until(sim, c.t_end);
+  const Real a = kNu * kN / c.kp, b = c.cf * kN * kN / std::sqrt(c.kp);
+  const Real v_exact = (-a + std::sqrt(a * a + 4.0 * b * c.gx)) / (2.0 * b);
+  Real v_mean = 0, v_y = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    v_mean += ps.u[i][0];
+    v_y = std::max(v_y, std::abs(ps.u[i][1]));
+  }
+  v_mean /= static_cast<Real>(ps.size());
+  // Which term dominates, as the parameter names say.
+  const Real linear_share = a * v_exact / c.gx;
+  if (c.name == "linear") {
+    EXPECT_GT(linear_share, 0.9);
+  } else if (c.name == "quadratic") {
+    EXPECT_LT(linear_share, 0.1);
+  } else {
+    EXPECT_NEAR(linear_share, 0.5, 0.2);
+  }
+  fmt::print("{}: v = {:.6e} m/s, analytic {:.6e} m/s, error {:.3e}\n", c.name, v_mean, v_exact,
+             (v_mean - v_exact) / v_exact);
+  EXPECT_NEAR(v_mean, v_exact, 0.01 * v_exact) << "a = " << a << " 1/s, b = " << b << " 1/m";
+  EXPECT_LT(v_y, 0.01 * v_exact);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Regimes, DarcyForchheimerColumn,
+    ::testing::Values(ColumnParam{"linear", 1.0e-8, 0.01, 0.64, 0.3},
+                      ColumnParam{"quadratic", 1.0e-6, 0.5, 8.0, 0.3},
+                      ColumnParam{"mixed", 1.0e-7, 0.1, 0.64, 0.5}),
+    [](const ::testing::TestParamInfo<ColumnParam>& p) { return p.param.name; });
+
+// ---------------------------------------------------------------------------------------------
+// Brinkman channel
+
+struct BrinkmanParam {
+  std::string name;
+  Real da;
+  std::size_t column;  ///< in brinkman_channel_profiles.csv
+  Real dx;
+};
+
+class BrinkmanChannel : public ::testing::TestWithParam<BrinkmanParam> {};
+
+TEST_P(BrinkmanChannel, ProfileMatchesGuoZhao2002) {
+  const BrinkmanParam& c = GetParam();
+  const auto table =
+      test::read_csv(test::shared_path("validation/analytical/brinkman_channel_profiles.csv"));
+  ASSERT_GT(table.size(), 10u) << "reference table missing";
+  constexpr Real kH = 1.0e-3, kNu = 1.0e-6, kG = 1.0e-4, kN = 0.64;
+  const Real kp = kN * c.da * kH * kH;
+  const Real dx = c.dx, lx = 12 * dx, wall = 3 * dx;
+  const CaseSpec spec = test::case_from_yaml(fmt::format(
+      R"(
+name: brinkman_channel
+domain: {{min: [0, {ylo}], max: [{lx}, {yhi}], periodic: [true, false]}}
+physics: {{gravity: [{g}, 0], density: 1000, viscosity: {nu}}}
+numerics: {{dx: {dx}, dt_max: 1.0e-2, pressure_gradient: corrected}}
+fluid:
+  - box: {{min: [0, 0], max: [{lx}, {h}]}}
+walls:
+  - box: {{min: [0, {wlo}], max: [{lx}, 0]}}
+  - box: {{min: [0, {h}], max: [{lx}, {whi}]}}
+porous:
+  - box: {{min: [0, {wlo}], max: [{lx}, {whi}]}}
+    porosity: {n}
+    closure: direct
+    kp: {kp}
+    cf: 0
+time: {{end: 1.0}}
+)",
+      fmt::arg("ylo", -wall - dx), fmt::arg("yhi", kH + wall + dx), fmt::arg("lx", lx),
+      fmt::arg("g", kG), fmt::arg("nu", kNu), fmt::arg("dx", dx), fmt::arg("h", kH),
+      fmt::arg("wlo", -wall), fmt::arg("whi", kH + wall), fmt::arg("n", kN), fmt::arg("kp", kp)));
+  // The table's spacing (0.05 H) is coarser than the wall layer (sqrt(Da) H ~ 0.03 H at
+  // Da = 0.001): interpolating it linearly at the particles errs by up to 40 % of the plateau
+  // there. So the particles are compared with the closed form of the table's README,
+  // u / (G H^2 / nu) = Da (1 - cosh(r (y/H - 1/2)) / cosh(r / 2)), r = 1 / sqrt(Da), once it
+  // has been checked to reproduce every row of the table.
+  const Real r_bl = 1.0 / std::sqrt(c.da);
+  auto closed_form = [&](Real eta) {
+    return c.da * (1.0 - std::cosh(r_bl * (eta - 0.5)) / std::cosh(0.5 * r_bl));
+  };
+  for (const auto& row : table)
+    ASSERT_NEAR(closed_form(row[0]), row[c.column], 1e-9) << "y/H = " << row[0];
+  Simulation sim(spec);
+  // Time scale of the start-up: 1 / (nu / K + nu pi^2 / H^2); seven of them (e^-7 ~ 0.1 %).
+  const Real rate = kNu / (c.da * kH * kH) + kNu * kPi * kPi / (kH * kH);
+  run_until(sim, 7.0 / rate);
+  const auto& ps = sim.particles();
+  const Real u_scale = kG * kH * kH / kNu;
+  Real err2 = 0, ref2 = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.kind[i] != ParticleKind::fluid) continue;
+    EXPECT_DOUBLE_EQ(ps.n[i], kN);
+    const Real u_ref = u_scale * closed_form(ps.r[i][1] / kH);
+    err2 += std::pow(ps.u[i][0] - u_ref, 2) + std::pow(ps.u[i][1], 2);
+    ref2 += u_ref * u_ref;
+  }
+  fmt::print("Brinkman Da = {}: relative L2 error {:.4f}\n", c.da, std::sqrt(err2 / ref2));
+  EXPECT_LT(std::sqrt(err2 / ref2), 0.03) << "Da = " << c.da;
+}
+
+INSTANTIATE_TEST_SUITE_P(Darcy, BrinkmanChannel,
+                         ::testing::Values(BrinkmanParam{"Da0p01", 0.01, 2, 5.0e-5},
+                                           BrinkmanParam{"Da0p001", 0.001, 3, 2.5e-5}),
+                         [](const ::testing::TestParamInfo<BrinkmanParam>& p) {
+                           return p.param.name;
+                         });
+
+// ---------------------------------------------------------------------------------------------
+// Hydrostatic tank with a porous layer on its bed
+
+constexpr Real kTankH = 0.1, kLayer = 0.03, kGrav = 9.81, kRho = 1000.0;
+
+std::string porous_tank_case(const std::string& numerics, const std::string& nu) {
+  // The zone reaches into the bed wall so that the bed is no porous/clear interface.
+  return R"(
+name: porous_hydrostatic
+domain: {min: [-0.02, -0.02], max: [0.22, 0.16]}
+physics: {gravity: [0, -9.81], density: 1000, viscosity: )" +
+         nu + R"(}
+numerics: )" + numerics + R"(
+fluid:
+  - box: {min: [0, 0], max: [0.2, 0.1]}
+walls:
+  - tank: {min: [0, 0], max: [0.2, 0.15], sides: [left, right, bottom]}
+porous:
+  - box: {min: [-0.02, -0.02], max: [0.22, 0.03]}
+    porosity: 0.49
+    d50: 0.0159
+time: {end: 1.0}
+)";
+}
+
+struct PorousTankResult {
+  Real max_speed = 0;       ///< over the second half of the run [m/s]
+  Real p_error_layer = 0;   ///< mean |p - rho0 g (H - y)| over particles with n = n_w [Pa]
+  Real p_mean_ratio = 0;    ///< mean p / (rho0 g (H - y)) over the same particles
+  Real dpdy = 0;            ///< least-squares slope of p(y) over the same particles [Pa/m]
+  std::size_t in_layer = 0;
+};
+
+PorousTankResult run_porous_tank(const CaseSpec& spec, Real t_end) {
+  Simulation sim(spec);
+  PorousTankResult res;
+  while (sim.time() < t_end - 1e-12) {
+    sim.step(t_end - sim.time());
+    if (sim.time() > 0.5 * t_end) res.max_speed = std::max(res.max_speed, sim.totals().max_speed);
+  }
+  const auto& ps = sim.particles();
+  Real sy = 0, sp = 0, syy = 0, syp = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.kind[i] != ParticleKind::fluid || ps.n[i] > 0.49 + 1e-9) continue;
+    const Real y = ps.r[i][1];
+    sy += y, sp += ps.p[i], syy += y * y, syp += y * ps.p[i];
+    const Real p_ref = kRho * kGrav * (kTankH - ps.r[i][1]);
+    res.p_error_layer += std::abs(ps.p[i] - p_ref);
+    res.p_mean_ratio += ps.p[i] / p_ref;
+    ++res.in_layer;
+  }
+  if (res.in_layer > 0) {
+    const auto cnt = static_cast<Real>(res.in_layer);
+    res.dpdy = (cnt * syp - sy * sp) / (cnt * syy - sy * sy);
+    res.p_error_layer /= static_cast<Real>(res.in_layer);
+    res.p_mean_ratio /= static_cast<Real>(res.in_layer);
+  }
+  fmt::print("porous tank: max speed {:.3e} m/s ({:.2e} sqrt(gH)), layer p / (rho0 g (H - y)) = "
+             "{:.4f}, mean |p - rho0 g (H - y)| = {:.2f} Pa over {} particles, dp/dy / (-rho0 g) = "
+             "{:.4f}\n",
+             res.max_speed, res.max_speed / std::sqrt(kGrav * kTankH), res.p_mean_ratio,
+             res.p_error_layer, res.in_layer, -res.dpdy / (kRho * kGrav));
+  return res;
+}
+
+// The consistent projection with the renormalised gradient, inviscid water (as the clear-water
+// StillWaterScheme of test_hydrostatic.cpp: the hydrostatic field is an exact discrete solution
+// there, so that the test sees the porous terms and not the symmetric gradient's known noise).
+TEST(PorousHydrostatic, LayerOnBedStaysAtRestWithWaterPressure) {
+  const CaseSpec spec = test::case_from_yaml(porous_tank_case(
+      "{dx: 0.005, dt_max: 2.0e-3, pressure_gradient: corrected, ppe: {operator: consistent}}",
+      "1.0e-6"));
+  const PorousTankResult r = run_porous_tank(spec, 0.5);
+  ASSERT_GT(r.in_layer, 30u);
+  EXPECT_LT(r.max_speed, 0.01 * std::sqrt(kGrav * kTankH));
+  // The slope decides between rho0 g and n rho0 g; the level includes the free surface's half
+  // spacing offset (p = 0 on the top row, y = H - dx/2), as the clear-water tank's does.
+  EXPECT_NEAR(-r.dpdy / (kRho * kGrav), 1.0, 0.03) << "n rho0 g would give 0.49";
+  EXPECT_NEAR(r.p_mean_ratio, 1.0, 0.03) << "n rho0 g (H - y) would give 0.49";
+  EXPECT_LT(r.p_error_layer, 0.03 * kRho * kGrav * kTankH);
+}
+
+// Not tested here: the default scheme (symmetric gradient) in a viscous liquid (nu = 1e-2, stiff
+// drag dt a ~ 60, the case that needs the pressure implicit with the drag, docs/porous.md §5):
+// it ran for more than three minutes at dx = 0.005 m (the viscous step limit), over the budget
+// of `make test`; the symmetric gradient is also unstable in the porous channel (docs/porous.md
+// §8).
+
+}  // namespace
+}  // namespace porosph

@@ -40,8 +40,10 @@ PpeResult PpeSolver::solve(const Eigen::SparseMatrix<double, Eigen::RowMajor>& A
       rhs.array() -= rhs.mean();
     }
   }
-  if (rhs.squaredNorm() == 0.0) {
-    x.setZero();
+  // A right-hand side at round-off level of the operator (uniform flow in a periodic box) has
+  // no meaningful relative tolerance: the pressure does not change.
+  if (rhs.norm() <= 1e-13 * A.norm() * std::max(1.0, x.lpNorm<Eigen::Infinity>())) {
+    if (rhs.squaredNorm() == 0.0) x.setZero();
     return PpeResult{0, 0.0, true};
   }
   using Mat = Eigen::SparseMatrix<double, Eigen::RowMajor>;

@@ -38,6 +38,7 @@ bench: deps
 	@cmake -S . -B $(BUILD)-bench -DCMAKE_BUILD_TYPE=Release -DPOROSPH_BUILD_BENCH=ON > /dev/null
 	@cmake --build $(BUILD)-bench -j $(JOBS) --target porosph_bench
 	$(BUILD)-bench/bench/porosph_bench --benchmark_out=bench/results.csv --benchmark_out_format=csv
+	$(PYTHON) tools/plot_bench.py bench/results.csv --out docs/figures
 
 # Unit tests under AddressSanitizer and UndefinedBehaviorSanitizer.
 test-asan: deps

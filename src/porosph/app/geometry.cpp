@@ -75,8 +75,20 @@ Vec2 unit(const Vec2& v) {
   return n > 0 ? v / n : Vec2{};
 }
 
-/// Outward normal of the edge of a shape nearest to p.
-Vec2 nearest_face_normal(const Shape& s, const Vec2& p) {
+/// True if the edge a-b lies on the domain boundary along a periodic axis: a seam, not a face.
+bool on_periodic_seam(const Vec2& a, const Vec2& b, const DomainSpec& d) {
+  for (int k = 0; k < 2; ++k) {
+    if (!d.periodic[static_cast<std::size_t>(k)]) continue;
+    for (const Real edge : {d.lo[k], d.hi[k]}) {
+      const Real tol = 1e-9 * (d.hi[k] - d.lo[k]);
+      if (std::abs(a[k] - edge) < tol && std::abs(b[k] - edge) < tol) return true;
+    }
+  }
+  return false;
+}
+
+/// Outward normal of the edge of a shape nearest to p (edges on periodic seams skipped).
+Vec2 nearest_face_normal(const Shape& s, const Vec2& p, const DomainSpec& domain) {
   std::vector<Vec2> v;
   if (const auto* b = std::get_if<BoxShape>(&s)) {
     v = {b->lo, Vec2{{b->hi[0], b->lo[1]}}, b->hi, Vec2{{b->lo[0], b->hi[1]}}};
@@ -93,7 +105,7 @@ Vec2 nearest_face_normal(const Shape& s, const Vec2& p) {
   for (std::size_t i = 0, j = v.size() - 1; i < v.size(); j = i++) {
     const Vec2 e = v[i] - v[j];
     const Real len2 = norm2(e);
-    if (len2 == 0) continue;
+    if (len2 == 0 || on_periodic_seam(v[i], v[j], domain)) continue;
     const Real t = std::clamp(dot(p - v[j], e) / len2, 0.0, 1.0);
     const Real d = norm(p - (v[j] + t * e));
     if (d < best - 1e-12) {
@@ -106,10 +118,12 @@ Vec2 nearest_face_normal(const Shape& s, const Vec2& p) {
 
 }  // namespace
 
-std::vector<WallPoint> wall_particles(const WallRegionSpec& w, Real dx, int layers) {
+std::vector<WallPoint> wall_particles(const WallRegionSpec& w, Real dx, int layers,
+                                      const DomainSpec& domain) {
   std::vector<WallPoint> out;
   if (w.kind == WallKind::solid) {
-    for (const auto& x : fill_shape(w.shape, dx)) out.push_back({x, nearest_face_normal(w.shape, x)});
+    for (const auto& x : fill_shape(w.shape, dx))
+      out.push_back({x, nearest_face_normal(w.shape, x, domain)});
     return out;
   }
   const BoxShape in = std::get<BoxShape>(w.shape);

@@ -26,8 +26,10 @@ struct WallPoint {
 
 /// Wall particles of a walls[] entry: a filled solid region (normal of the nearest face), or the
 /// layers of a tank laid outside its inner rectangle on the chosen sides (normal toward the
-/// inside of the tank; corner blocks get the diagonal).
-[[nodiscard]] std::vector<WallPoint> wall_particles(const WallRegionSpec& w, Real dx, int layers);
+/// inside of the tank; corner blocks get the diagonal). Box or polygon edges on the domain
+/// boundary along a periodic axis are seams, not faces, and give no normal.
+[[nodiscard]] std::vector<WallPoint> wall_particles(const WallRegionSpec& w, Real dx, int layers,
+                                                    const DomainSpec& domain);
 
 /// Writes the outlines of the case's porous zones as closed VTK polylines (PolyData .vtp), one
 /// cell per zone, with the cell data zone (index), porosity, kp [m^2] and cf [-], so that

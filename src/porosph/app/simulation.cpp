@@ -185,7 +185,7 @@ ParticleStore particles_from_case(const CaseSpec& spec) {
 
   for (std::size_t w = 0; w < spec.walls.size(); ++w) {
     const auto& ws = spec.walls[w];
-    const auto pts = wall_particles(ws, dx, spec.numerics.wall_layers);
+    const auto pts = wall_particles(ws, dx, spec.numerics.wall_layers, spec.domain);
     if (pts.empty())
       throw InputError(fmt::format("{}: region holds no wall particle at dx = {:.6g}",
                                    where(spec, ws.where), dx));

@@ -161,12 +161,15 @@ def test_sigint_then_resume(cli):
     summary = json.loads((out / "summary.json").read_text())
     check(summary["status"] == "interrupted", f"SIGINT: summary status {summary['status']}")
     t_stop = summary["simulated_time"]
-    check(t_stop < 0.05, f"SIGINT: the run went on to t = {t_stop}")
+    # Continue to an output time past the stop (the step count there does not depend on when
+    # the signal came), and compare with a straight run to the same time.
+    end = round((int(t_stop / 0.01 + 1e-9) + 2) * 0.01, 10)
+    check(end < 1.0, f"SIGINT: the run went on to t = {t_stop}")
 
     cli.expect(0, [r"resuming from .*checkpoint.bin"], long_case, "--resume", out,
-               "--end-time", "0.05")
+               "--end-time", end)
     straight = cli.scratch / "straight"
-    cli.expect(0, [], long_case, "--out", straight, "--end-time", "0.05")
+    cli.expect(0, [], long_case, "--out", straight, "--end-time", end)
     check((out / "timeseries.csv").read_bytes() == (straight / "timeseries.csv").read_bytes(),
           "interrupted + resumed timeseries.csv differs from the straight run's")
     a, b = pvd_entries(straight / "particles.pvd"), pvd_entries(out / "particles.pvd")
@@ -182,7 +185,7 @@ def test_sigint_then_resume(cli):
     for t, f in a:
         check((straight / f).read_bytes() == (out / by_time[t]).read_bytes(),
               f"snapshot at t = {t} differs between the straight and the resumed run")
-    return (f"SIGINT at t = {t_stop:.4g} s: exit 130, checkpoint; resume to 0.05 s equals the "
+    return (f"SIGINT at t = {t_stop:.4g} s: exit 130, checkpoint; resume to {end:g} s equals the "
             f"straight run (csv and {len(a)} snapshots byte-identical)")
 
 

@@ -171,7 +171,7 @@ def run_case(porosph, scratch):
     case = scratch / "case.yaml"
     case.write_text(CASE_YAML)
     out = scratch / "out"
-    cmd = [str(porosph), "run", str(case), "--out", str(out)]
+    cmd = [str(porosph), "run", str(case), "--out", str(out), "--overwrite"]
     try:
         proc = subprocess.run(cmd, cwd=scratch, capture_output=True, text=True, timeout=600)
     except (OSError, subprocess.TimeoutExpired) as e:

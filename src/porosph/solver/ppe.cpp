@@ -2,6 +2,7 @@
 
 #include <Eigen/IterativeLinearSolvers>
 #include <algorithm>
+#include <limits>
 
 namespace porosph {
 
@@ -40,6 +41,7 @@ PpeResult PpeSolver::solve(const Eigen::SparseMatrix<double, Eigen::RowMajor>& A
       rhs.array() -= rhs.mean();
     }
   }
+  if (!rhs.allFinite()) return PpeResult{0, std::numeric_limits<Real>::quiet_NaN(), false};
   // A right-hand side at round-off level of the operator (uniform flow in a periodic box) has
   // no meaningful relative tolerance: the pressure does not change.
   if (rhs.norm() <= 1e-13 * A.norm() * std::max(1.0, x.lpNorm<Eigen::Infinity>())) {

@@ -17,7 +17,10 @@ function(porosph_test name)
   if(NOT T_LABEL)
     set(T_LABEL unit)
   endif()
-  gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
+  # ctest runs tests side by side (-j): one OpenMP thread each keeps the cores from being
+  # oversubscribed (spinning OpenMP barriers then cost far more than they save).
+  gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} ENVIRONMENT OMP_NUM_THREADS=1
+                       DISCOVERY_TIMEOUT 60)
 endfunction()
 
 add_subdirectory(unit)

@@ -4,15 +4,19 @@
 #include <omp.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <utility>
 
 #include "porosph/app/geometry.hpp"
+#include "porosph/app/probes.hpp"
 #include "porosph/app/simulation.hpp"
 #include "porosph/core/error.hpp"
 #include "porosph/core/log.hpp"
@@ -120,7 +124,7 @@ void prepare_output_dir(const fs::path& dir, bool overwrite) {
           dir.string()));
     for (const char* name :
          {"vtk", "particles.pvd", "walls.vtp", "porous_zones.vtp", "timeseries.csv",
-          "summary.json", kCheckpointFile, kPreviousCheckpointFile, kDiagnosticCheckpointFile,
+          "summary.json", "probes", kCheckpointFile, kPreviousCheckpointFile, kDiagnosticCheckpointFile,
           "case.resolved.yaml"})
       fs::remove_all(dir / name, ec);
   }
@@ -251,6 +255,8 @@ RunResult run_case(const CaseSpec& spec_in, const RunOptions& opt) {
   std::optional<CsvWriter> series;
   Real next_out = interval;
   double ppe_total = 0;
+  Real last_dt = 0;
+  int last_iterations = 0;
   if (resuming) {
     if (!fs::exists(dir / "case.resolved.yaml"))
       throw InputError(fmt::format("cannot resume: '{}' is not a porosph output folder (no "
@@ -282,6 +288,23 @@ RunResult run_case(const CaseSpec& spec_in, const RunOptions& opt) {
     series.emplace(dir / "timeseries.csv", kSeriesColumns, 1000);
     if (spec.output.vtk) snaps.write(sim.particles(), 0.0);
   }
+  // Probes sample at t = 0 and at every multiple of probes.interval (steps are shortened to land
+  // on them), so the samples before a checkpoint at time t are the multiples <= t.
+  const Real pr_interval = spec.probes.interval;
+  std::unique_ptr<ProbeRecorder> probes;
+  Real next_probe = std::numeric_limits<Real>::infinity();
+  auto sample_probes = [&]() {
+    const ProbeSampler sampler(sim.particles(), sim.solver().kernel(),
+                               sim.solver().params().periodicity, spec.physics.density);
+    probes->sample(sim.time(), sampler);
+  };
+  if (spec.probes.any()) {
+    const Real pe = 1e-9 * pr_interval;
+    const auto done = static_cast<std::size_t>(std::floor((sim.time() + pe) / pr_interval)) + 1;
+    probes = std::make_unique<ProbeRecorder>(dir, spec.probes, resuming ? done : 0, resuming);
+    if (!resuming) sample_probes();
+    next_probe = pr_interval * static_cast<Real>(done);
+  }
   // Periodic checkpoints at multiples of the interval (the schedule does not touch dt, so a run
   // with checkpoints takes exactly the steps of one without).
   auto next_multiple = [&](Real t) { return ck_interval * (std::floor((t + eps) / ck_interval) + 1); };
@@ -303,6 +326,7 @@ RunResult run_case(const CaseSpec& spec_in, const RunOptions& opt) {
   std::int64_t checkpoint_step = -1;
   auto checkpoint_now = [&]() {
     series->flush();
+    if (probes) probes->flush();
     save_checkpoint(dir, make_checkpoint());
     checkpoint_step = sim.steps();
   };
@@ -324,7 +348,7 @@ RunResult run_case(const CaseSpec& spec_in, const RunOptions& opt) {
         status = "interrupted";
         break;
       }
-      const Real cap = std::min(next_out, t_end) - sim.time();
+      const Real cap = std::min({next_out, next_probe, t_end}) - sim.time();
       const StepStats st = sim.step(cap);
       ppe_total += st.ppe_iterations;
       series->row(series_row(sim, st));
@@ -334,11 +358,18 @@ RunResult run_case(const CaseSpec& spec_in, const RunOptions& opt) {
         series->flush();
         next_out += interval;
       }
+      if (probes && sim.time() >= next_probe - 1e-9 * pr_interval) {
+        ScopedPhase timer(sim.solver().timers(), Phase::output);
+        sample_probes();
+        next_probe += pr_interval;
+      }
       if (ck_interval > 0 && sim.time() >= next_ckpt - eps) {
         ScopedPhase timer(sim.solver().timers(), Phase::output);
         checkpoint_now();
         next_ckpt = next_multiple(sim.time());
       }
+      last_dt = st.dt;
+      last_iterations = st.ppe_iterations;
       progress.update(sim.time(), sim.steps(), st.dt, st.ppe_iterations);
     }
   } catch (const InstabilityError& e) {
@@ -362,7 +393,7 @@ RunResult run_case(const CaseSpec& spec_in, const RunOptions& opt) {
     finish("unstable");
     throw InstabilityError(fmt::format("{}\n  {}; {}", e.what(), kept, resume));
   }
-  progress.update(sim.time(), sim.steps(), 0.0, 0, true);
+  progress.update(sim.time(), sim.steps(), last_dt, last_iterations, true);
   progress.finish();
   // The state at the interrupt, unless the snapshot just written is of it (no duplicate).
   const auto& written = snaps.series.entries();
@@ -370,6 +401,7 @@ RunResult run_case(const CaseSpec& spec_in, const RunOptions& opt) {
     snaps.write(sim.particles(), sim.time());
   // The end (a run may be extended with --resume --end-time) or the signal.
   if (checkpoint_step != sim.steps()) checkpoint_now();
+  if (probes) probes->finish(sim.time());
   finish(status);
   return result;
 }

@@ -14,5 +14,5 @@ porosph_module(solver SOURCES solver/ppe.cpp solver/consistent_projection.cpp so
 porosph_module(io SOURCES io/case_loader.cpp io/case_keys.cpp io/vtk_writer.cpp io/csv_writer.cpp
                           io/atomic_file.cpp io/checkpoint.cpp
                DEPS porosph_particles yaml-cpp)
-porosph_module(app SOURCES app/geometry.cpp app/simulation.cpp app/runner.cpp
+porosph_module(app SOURCES app/geometry.cpp app/simulation.cpp app/runner.cpp app/probes.cpp
                DEPS porosph_solver porosph_io)

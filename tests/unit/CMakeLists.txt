@@ -16,3 +16,4 @@ add_test(NAME cli_reliability
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/python/test_cli_reliability.py
                  $<TARGET_FILE:porosph> ${CMAKE_CURRENT_BINARY_DIR}/cli_reliability)
 set_tests_properties(cli_reliability PROPERTIES LABELS unit)
+porosph_test(test_probes test_probes.cpp)

@@ -64,6 +64,13 @@ porous:
     beta: 1.2
 output: {directory: output/dambreak, interval: 0.01, vtk: false}
 time: {end: 1.5}
+probes:
+  interval: 0.02
+  points:
+    - {name: gauge1, at: [0.3, 0.1]}
+  sections:
+    - {name: x0.33, x: 0.33, y_min: 0.0, y_max: 0.3, count: 16}
+  averaging: {start: 0.5, end: 1.5}
 )";
 
 // The smallest valid case: everything else takes its default.
@@ -724,7 +731,13 @@ TEST(CaseKeys, RegistryDefaultsAreTheCaseSpecDefaults) {
         k.path.find('.') == std::string::npos) {
       continue;
     }
-    expect_same_value(YAML::Load(k.default_value), lookup(resolved, k.path), k.path);
+    // A default that names another key (probes.interval: output.interval) is that key's value.
+    const bool names_key =
+        k.default_value.find('.') != std::string::npos && find_case_key(k.default_value);
+    const YAML::Node expected = names_key
+                                    ? lookup(resolved, k.default_value)
+                                    : YAML::Load(k.default_value);
+    expect_same_value(expected, lookup(resolved, k.path), k.path);
     ++checked;
   }
   EXPECT_GT(checked, 20);

@@ -156,6 +156,41 @@ std::vector<CaseKeyDoc> output_time_keys() {
   };
 }
 
+std::vector<CaseKeyDoc> probe_keys() {
+  return {
+      {"probes", "map", "-", "-",
+       "SPH-interpolated samples of U, V, p and porosity n, written under probes/ in the output "
+       "folder.",
+       ""},
+      {"probes.interval", "real", "s", "output.interval", "Simulated time between samples.",
+       "> 0"},
+      {"probes.points", "list of maps", "-", "[]", "Single sampling points (probes/points.csv).",
+       "names unique"},
+      {"probes.points[].name", "string", "-", "required",
+       "Name of the point, the prefix of its columns name_U, name_V, name_p, name_n.",
+       "non-empty, no comma, quote or space"},
+      {"probes.points[].at", "[real, real]", "m", "required", "Position of the point.",
+       "inside the domain"},
+      {"probes.sections", "list of maps", "-", "[]",
+       "Vertical lines of equally spaced points (probes/<name>.csv and <name>_mean.csv).",
+       "names unique"},
+      {"probes.sections[].name", "string", "-", "required", "Name of the section, its file name.",
+       "non-empty, letters, digits, '_', '-', '.'"},
+      {"probes.sections[].x", "real", "m", "required", "Abscissa of the line (inside the domain).",
+       ""},
+      {"probes.sections[].y_min", "real", "m", "required", "Height of the lowest point (inside the domain).",
+       ""},
+      {"probes.sections[].y_max", "real", "m", "required", "Height of the highest point (inside the domain, above y_min).",
+       ""},
+      {"probes.sections[].count", "integer", "-", "required",
+       "Number of points, both ends included.", ">= 2"},
+      {"probes.averaging", "map", "-", "the whole run",
+       "Time window of the mean and RMS profiles of the sections.", ""},
+      {"probes.averaging.start", "real", "s", "required", "Start of the window.", ">= 0"},
+      {"probes.averaging.end", "real", "s", "required", "End of the window.", "> 0"},
+  };
+}
+
 std::vector<CaseKeyDoc> build_registry() {
   std::vector<CaseKeyDoc> k = top_keys();
   for (auto& d : numerics_keys()) k.push_back(std::move(d));
@@ -163,6 +198,7 @@ std::vector<CaseKeyDoc> build_registry() {
   add_wall_keys(k);
   add_porous_keys(k);
   for (auto& d : output_time_keys()) k.push_back(std::move(d));
+  for (auto& d : probe_keys()) k.push_back(std::move(d));
   return k;
 }
 

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -652,6 +653,106 @@ PorousZoneSpec read_porous_zone(const MapReader& m, SourceRef where) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Probes
+// ---------------------------------------------------------------------------------------------
+
+/// A probe name: it becomes a CSV column prefix or a file name, so only [A-Za-z0-9_.-].
+std::string read_probe_name(const MapReader& m) {
+  const Field f = m.field("name");
+  std::string name;
+  decode(f, name);
+  for (const char c : name) {
+    if (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.') continue;
+    f.fail(fmt::format("'{}' may hold only letters, digits, '_', '-' and '.' (it names a CSV "
+                       "column or file)",
+                       name));
+  }
+  if (name == "points") f.fail("'points' is reserved (probes/points.csv)");
+  return name;
+}
+
+ProbePointSpec read_probe_point(const MapReader& m, SourceRef where) {
+  ProbePointSpec p{read_probe_name(m), m.required<Vec2>("at"), std::move(where)};
+  m.finish("not used here");
+  return p;
+}
+
+ProbeSectionSpec read_probe_section(const MapReader& m, SourceRef where) {
+  ProbeSectionSpec s;
+  s.name = read_probe_name(m);
+  s.x = m.required<Real>("x");
+  s.y_min = m.required<Real>("y_min");
+  s.y_max = m.required<Real>("y_max");
+  s.count = m.required<int>("count");
+  if (!(s.y_max > s.y_min)) {
+    m.field("y_max").fail(fmt::format("must be > y_min ({}), got {}", s.y_min, s.y_max));
+  }
+  s.where = std::move(where);
+  m.finish("not used here");
+  return s;
+}
+
+AveragingSpec read_averaging(const MapReader& m) {
+  AveragingSpec a{m.required<Real>("start"), m.required<Real>("end")};
+  if (!(a.end > a.start)) {
+    m.field("end").fail(fmt::format("must be > probes.averaging.start ({}), got {}", a.start,
+                                    a.end));
+  }
+  return a;
+}
+
+/// Each name once within `items` (points and sections have separate name spaces).
+template <class T>
+void check_unique_names(const Ctx& ctx, const std::vector<T>& items) {
+  for (std::size_t j = 0; j < items.size(); ++j) {
+    for (std::size_t i = 0; i < j; ++i) {
+      if (items[i].name != items[j].name) continue;
+      fail_at(ctx, items[j].where.line, items[j].where.path + ".name",
+              fmt::format("name '{}' is already used by {}", items[j].name, items[i].where.path));
+    }
+  }
+}
+
+ProbesSpec read_probes(const MapReader& m, const OutputSpec& output) {
+  ProbesSpec p;
+  p.interval = m.get("interval", output.interval);
+  for_each_item(m, "points", [&](const MapReader& r, SourceRef w) {
+    p.points.push_back(read_probe_point(r, std::move(w)));
+  });
+  for_each_item(m, "sections", [&](const MapReader& r, SourceRef w) {
+    p.sections.push_back(read_probe_section(r, std::move(w)));
+  });
+  if (m.has("averaging")) p.averaging = read_averaging(m.map("averaging"));
+  check_unique_names(m.ctx(), p.points);
+  check_unique_names(m.ctx(), p.sections);
+  return p;
+}
+
+bool inside_box(const DomainSpec& d, const Vec2& x) {
+  const Real eps = 1e-9 * std::max(d.hi[0] - d.lo[0], d.hi[1] - d.lo[1]);
+  return x[0] >= d.lo[0] - eps && x[0] <= d.hi[0] + eps && x[1] >= d.lo[1] - eps &&
+         x[1] <= d.hi[1] + eps;
+}
+
+void check_probes_in_domain(const Ctx& ctx, const CaseSpec& s) {
+  const auto& d = s.domain;
+  const std::string box = fmt::format("domain.min {} and domain.max {}", vec_text(d.lo),
+                                      vec_text(d.hi));
+  for (const auto& p : s.probes.points) {
+    if (inside_box(d, p.at)) continue;
+    fail_at(ctx, p.where.line, p.where.path + ".at",
+            fmt::format("point {} is not within {}", vec_text(p.at), box));
+  }
+  for (const auto& c : s.probes.sections) {
+    for (const Vec2 end : {Vec2{{c.x, c.y_min}}, Vec2{{c.x, c.y_max}}}) {
+      if (inside_box(d, end)) continue;
+      fail_at(ctx, c.where.line, c.where.path,
+              fmt::format("section end {} is not within {}", vec_text(end), box));
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
 // Checks across sections
 // ---------------------------------------------------------------------------------------------
 
@@ -727,6 +828,7 @@ void check_case(const Ctx& ctx, const CaseSpec& s) {
   }
   for (const auto& z : s.porous) check_inside_domain(ctx, s.domain, z.shape, z.where);
   check_porous_overlaps(ctx, s.porous);
+  check_probes_in_domain(ctx, s);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -768,6 +870,7 @@ CaseSpec read_case(const Ctx& ctx, const YAML::Node& root) {
     s.porous.push_back(read_porous_zone(m, std::move(w)));
   });
   s.output = read_output(top.map("output"));
+  s.probes = read_probes(top.map("probes"), s.output);
   s.time = read_time(top.map("time"));
   check_case(ctx, s);
   return s;
@@ -875,6 +978,26 @@ std::string tail_yaml(const CaseSpec& s) {
       num(s.output.checkpoint_interval), num(s.time.end));
 }
 
+std::string probes_yaml(const ProbesSpec& p) {
+  std::string out = fmt::format("probes:\n  interval: {}\n", num(p.interval));
+  if (p.points.empty()) out += "  points: []\n";
+  if (!p.points.empty()) out += "  points:\n";
+  for (const auto& q : p.points) {
+    out += fmt::format("    - {{name: {}, at: {}}}\n", quoted(q.name), vec_text(q.at));
+  }
+  if (p.sections.empty()) out += "  sections: []\n";
+  if (!p.sections.empty()) out += "  sections:\n";
+  for (const auto& c : p.sections) {
+    out += fmt::format("    - {{name: {}, x: {}, y_min: {}, y_max: {}, count: {}}}\n",
+                       quoted(c.name), num(c.x), num(c.y_min), num(c.y_max), c.count);
+  }
+  if (p.averaging) {
+    out += fmt::format("  averaging: {{start: {}, end: {}}}\n", num(p.averaging->start),
+                       num(p.averaging->end));
+  }
+  return out;
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -912,7 +1035,7 @@ std::string case_to_yaml(const CaseSpec& spec) {
   out += list_yaml("fluid", spec.fluid, fluid_yaml);
   out += list_yaml("walls", spec.walls, wall_yaml);
   out += list_yaml("porous", spec.porous, porous_yaml);
-  return out + tail_yaml(spec);
+  return out + tail_yaml(spec) + probes_yaml(spec.probes);
 }
 
 }  // namespace porosph

@@ -152,6 +152,39 @@ struct OutputSpec {
   Real checkpoint_interval = 0;      ///< simulated time between checkpoints [s]; 0: none periodic
 };
 
+/// probes.points[i]: one sampling point.
+struct ProbePointSpec {
+  std::string name;  ///< column prefix in probes/points.csv
+  Vec2 at{};         ///< position [m], inside the domain
+  SourceRef where;
+};
+
+/// probes.sections[i]: a vertical line of `count` equally spaced points from y_min to y_max.
+struct ProbeSectionSpec {
+  std::string name;  ///< file name probes/<name>.csv
+  Real x = 0.0;      ///< abscissa of the line [m]
+  Real y_min = 0.0;  ///< lowest point [m]
+  Real y_max = 0.0;  ///< highest point [m], > y_min
+  int count = 2;     ///< number of points, >= 2 (both ends included)
+  SourceRef where;
+};
+
+/// probes.averaging: the time window of the mean and RMS profiles.
+struct AveragingSpec {
+  Real start = 0.0;  ///< [s]
+  Real end = 0.0;    ///< [s], > start
+};
+
+/// probes: SPH-interpolated samples of U, V, p and n at points and along vertical sections.
+struct ProbesSpec {
+  Real interval = 0.0;  ///< simulated time between samples [s]; resolved to output.interval
+                        ///< by the loader when not given
+  std::vector<ProbePointSpec> points;
+  std::vector<ProbeSectionSpec> sections;
+  std::optional<AveragingSpec> averaging;  ///< absent: every sample of the run is averaged
+  [[nodiscard]] bool any() const { return !points.empty() || !sections.empty(); }
+};
+
 /// time
 struct TimeSpec {
   Real end = 1.0;  ///< simulated end time [s]
@@ -167,6 +200,7 @@ struct CaseSpec {
   std::vector<WallRegionSpec> walls;
   std::vector<PorousZoneSpec> porous;
   OutputSpec output;
+  ProbesSpec probes;
   TimeSpec time;
 };
 

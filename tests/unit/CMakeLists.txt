@@ -17,3 +17,4 @@ add_test(NAME cli_reliability
                  $<TARGET_FILE:porosph> ${CMAKE_CURRENT_BINARY_DIR}/cli_reliability)
 set_tests_properties(cli_reliability PROPERTIES LABELS unit)
 porosph_test(test_probes test_probes.cpp)
+porosph_test(test_turbulence test_turbulence.cpp)

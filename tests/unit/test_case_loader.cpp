@@ -368,7 +368,7 @@ const BadCase kBadCases[] = {
     {"unknown_output_key", MIN_CASE "output:\n  directory: out\n  intervl: 0.1\n", "output.intervl",
      "did you mean 'interval'?", 7},
     {"unknown_far_key", MIN_CASE "physics: {xyzzy: 1}\n", "physics.xyzzy",
-     "unknown key (known here: gravity, slope, density, viscosity)", 5},
+     "unknown key (known here: gravity, slope, density, viscosity, turbulence)", 5},
     {"unknown_nested_key", MIN_CASE "numerics_: 1\n", "numerics_", "did you mean 'numerics'?", 5},
     {"unknown_region_key",
      MIN_NUMERICS MIN_DOMAIN MIN_TIME
@@ -667,7 +667,7 @@ TEST(CaseKeys, LoaderRejectsKeysNotInTheRegistry) {
       << msg;
   // And accepts every child the registry lists under a section (here: physics).
   EXPECT_EQ(case_key_children("physics"),
-            (std::vector<std::string>{"gravity", "slope", "density", "viscosity"}));
+            (std::vector<std::string>{"gravity", "slope", "density", "viscosity", "turbulence"}));
 }
 
 TEST(CaseKeys, NormalizeKeyPath) {

@@ -138,6 +138,8 @@ SolverParams solver_params_from_case(const CaseSpec& spec) {
   SolverParams p;
   p.rho0 = spec.physics.density;
   p.nu = spec.physics.viscosity;
+  p.turbulence = spec.physics.turbulence;
+  p.smagorinsky_cs = spec.physics.smagorinsky_cs;
   p.gravity = tilted_gravity(spec.physics.gravity, spec.physics.slope);
   p.dx = nm.dx;
   p.h = nm.h_over_dx * nm.dx;

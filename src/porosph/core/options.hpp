@@ -5,6 +5,9 @@
 namespace porosph {
 
 enum class KernelKind { cubic_spline, wendland_c2 };
+/// Turbulence closure: laminar viscosity only, or the sub-particle-scale Smagorinsky eddy
+/// viscosity nu_t = (Cs dx)^2 |S| (Shao & Gotoh 2005).
+enum class TurbulenceKind { laminar, smagorinsky };
 /// Pressure gradient in the corrector: symmetric (Shao & Lo 2003, the paper's eq. 3, momentum
 /// conserving), difference (zero-order consistent, Lind et al. 2012), or corrected: the
 /// difference form with the kernel-gradient renormalisation of Bonet & Lok (1999), exact for

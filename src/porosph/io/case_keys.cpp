@@ -38,6 +38,12 @@ std::vector<CaseKeyDoc> top_keys() {
        "Channel slope S; gravity is rotated by atan(S) toward +x.", ""},
       {"physics.density", "real", "kg/m^3", "1000", "Reference density rho0 of the fluid.", "> 0"},
       {"physics.viscosity", "real", "m^2/s", "1e-06", "Kinematic viscosity nu.", ">= 0"},
+      {"physics.turbulence", "map", "-", "-", "Turbulence closure.", ""},
+      {"physics.turbulence.model", "choice", "-", "laminar",
+       "laminar, or smagorinsky: sub-particle-scale eddy viscosity nu_t = (Cs dx)^2 |S| "
+       "(Shao & Gotoh 2005).",
+       "laminar, smagorinsky"},
+      {"physics.turbulence.cs", "real", "-", "0.12", "Smagorinsky constant Cs.", "[0, 1]"},
   };
 }
 

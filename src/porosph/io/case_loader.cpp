@@ -336,6 +336,9 @@ using Choices = std::array<Choice<E>, N>;
 constexpr Choices<KernelKind, 2> kernel_choices() {
   return {{{"cubic_spline", KernelKind::cubic_spline}, {"wendland_c2", KernelKind::wendland_c2}}};
 }
+constexpr Choices<TurbulenceKind, 2> turbulence_choices() {
+  return {{{"laminar", TurbulenceKind::laminar}, {"smagorinsky", TurbulenceKind::smagorinsky}}};
+}
 constexpr Choices<PpeOperatorKind, 2> operator_choices() {
   return {{{"shao_lo", PpeOperatorKind::shao_lo}, {"consistent", PpeOperatorKind::consistent}}};
 }
@@ -484,6 +487,9 @@ PhysicsSpec read_physics(const MapReader& m) {
   p.slope = m.get("slope", p.slope);
   p.density = m.get("density", p.density);
   p.viscosity = m.get("viscosity", p.viscosity);
+  const MapReader t = m.map("turbulence");
+  p.turbulence = read_choice(t, "model", turbulence_choices(), p.turbulence);
+  p.smagorinsky_cs = t.get("cs", p.smagorinsky_cs);
   return p;
 }
 
@@ -947,10 +953,11 @@ std::string head_yaml(const CaseSpec& s) {
   return fmt::format(
       "name: {}\n"
       "domain:\n  min: {}\n  max: {}\n  periodic: [{}, {}]\n"
-      "physics:\n  gravity: {}\n  slope: {}\n  density: {}\n  viscosity: {}\n",
+      "physics:\n  gravity: {}\n  slope: {}\n  density: {}\n  viscosity: {}\n"
+      "  turbulence:\n    model: {}\n    cs: {}\n",
       quoted(s.name), vec_text(d.lo), vec_text(d.hi), bool_text(d.periodic[0]),
       bool_text(d.periodic[1]), vec_text(p.gravity), num(p.slope), num(p.density),
-      num(p.viscosity));
+      num(p.viscosity), name_of(turbulence_choices(), p.turbulence), num(p.smagorinsky_cs));
 }
 
 std::string numerics_yaml(const NumericsSpec& n) {

@@ -102,6 +102,8 @@ struct PhysicsSpec {
   Real slope = 0.0;          ///< channel slope S [-]; gravity is rotated by atan(S) toward +x
   Real density = 1000.0;     ///< rho0 [kg/m^3]
   Real viscosity = 1.0e-6;   ///< kinematic viscosity nu [m^2/s]
+  TurbulenceKind turbulence = TurbulenceKind::laminar;  ///< physics.turbulence.model
+  Real smagorinsky_cs = 0.12;  ///< physics.turbulence.cs, Smagorinsky constant Cs [-]
 };
 
 

@@ -9,13 +9,17 @@
 
 namespace porosph {
 
+/// nu_t: eddy viscosity per particle (physics/turbulence.hpp), or nullptr for laminar flow; a
+/// pair then uses nu + (nu_t,i + nu_t,j) / 2.
 template <class K>
 inline VecD viscous_acceleration_morris1997(const K& k, const PairContext& ctx,
-                                            const ParticleStore& ps, std::size_t i, Real nu,
-                                            Real rho0, Real eta2) {
+                                            const ParticleStore& ps, std::size_t i, Real nu_lam,
+                                            Real rho0, Real eta2,
+                                            const std::vector<Real>* nu_t = nullptr) {
   VecD acc{};
   const Real rho_i = ps.n[i] * rho0;
   for_each_neighbor(ctx, i, [&](std::size_t j, const VecD&, Real r) {
+    const Real nu = nu_t ? nu_lam + 0.5 * ((*nu_t)[i] + (*nu_t)[j]) : nu_lam;
     const bool wall = ps.kind[j] == ParticleKind::wall;
     const VecD u_j = wall ? ps.u_wall[j] : ps.u[j];
     const Real rho_j = ps.n[j] * rho0;

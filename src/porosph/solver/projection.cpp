@@ -11,6 +11,7 @@
 #include "porosph/core/error.hpp"
 #include "porosph/operators/sph_operators.hpp"
 #include "porosph/physics/shifting.hpp"
+#include "porosph/physics/turbulence.hpp"
 #include "porosph/physics/viscosity.hpp"
 #include "porosph/solver/time_step.hpp"
 
@@ -164,7 +165,8 @@ ProjectionSolver::ProjectionSolver(SolverParams params)
 Real ProjectionSolver::next_dt(const ParticleStore& ps) const {
   const Real u_max = max_over_fluid(ps, [&](std::size_t i) { return norm(ps.u[i]); });
   const Real f_max = std::max(norm(p_.gravity), max_accel_);
-  return stable_time_step(TimeStepLimits{p_.cfl, p_.h, p_.nu, p_.dt_max}, u_max, f_max);
+  return stable_time_step(TimeStepLimits{p_.cfl, p_.h, p_.nu + max_nu_t_, p_.dt_max}, u_max,
+                          f_max);
 }
 
 void ProjectionSolver::rebuild_neighbors(ParticleStore& ps) {
@@ -185,18 +187,34 @@ void ProjectionSolver::ensure_neighbors_current(const ParticleStore& ps) {
   if (moved > 0.5 * skin_) refresh_neighbors(ps);
 }
 
+void ProjectionSolver::update_eddy_viscosity(const ParticleStore& ps) {
+  const PairContext ctx = pair_context(ps);
+  nu_t_.assign(ps.size(), 0.0);
+  visit_kernel(kernel_, [&](const auto& k) {
+    for_each_particle(ps.size(), [&](std::size_t i) {
+      if (ps.kind[i] != ParticleKind::fluid) return;
+      nu_t_[i] = smagorinsky_viscosity(p_.smagorinsky_cs, p_.dx,
+                                       strain_rate_magnitude(k, ctx, ps, i, p_.rho0));
+    });
+  });
+  max_nu_t_ = nu_t_.empty() ? 0.0 : *std::max_element(nu_t_.begin(), nu_t_.end());
+}
+
 void ProjectionSolver::predictor(ParticleStore& ps, Real dt) {
   ScopedPhase timer(timers_, Phase::predictor);
   const PairContext ctx = pair_context(ps);
   extrapolate_wall_velocity(kernel_, ctx, ps);
   accel_.assign(ps.size(), VecD{});
+  const bool turbulent = p_.turbulence == TurbulenceKind::smagorinsky;
+  if (turbulent) update_eddy_viscosity(ps);
   visit_kernel(kernel_, [&](const auto& k) {
     for_each_particle(ps.size(), [&](std::size_t i) {
       ps.r0[i] = ps.r[i];
       ps.u0[i] = ps.u[i];
       if (ps.kind[i] != ParticleKind::fluid) return;
       const VecD f =
-          p_.gravity + viscous_acceleration_morris1997(k, ctx, ps, i, p_.nu, p_.rho0, p_.eta2());
+          p_.gravity + viscous_acceleration_morris1997(k, ctx, ps, i, p_.nu, p_.rho0, p_.eta2(),
+                                                       turbulent ? &nu_t_ : nullptr);
       accel_[i] = f;
     });
   });

@@ -64,6 +64,8 @@ class ProjectionSolver {
   /// The list is built with a skin; rebuilds it if a particle moved more than half the skin.
   void ensure_neighbors_current(const ParticleStore& ps);
   void predictor(ParticleStore& ps, Real dt);
+  /// Smagorinsky eddy viscosity nu_t_ at the current positions and velocities.
+  void update_eddy_viscosity(const ParticleStore& ps);
   void density_and_surface(ParticleStore& ps, StepStats& st);
   void assemble_ppe(ParticleStore& ps, Real dt);
   void solve_ppe(ParticleStore& ps, StepStats& st);
@@ -87,6 +89,8 @@ class ProjectionSolver {
   PhaseTimers timers_;
   Real max_accel_ = 0;  ///< largest fluid acceleration of the last step, for the force limit
   std::vector<VecD> accel_;
+  std::vector<Real> nu_t_;        ///< Smagorinsky eddy viscosity per slot [m^2/s] (this step)
+  Real max_nu_t_ = 0;             ///< largest nu_t of the last step, for the viscous dt limit
   std::vector<VecD> r_at_build_;  ///< positions at the last neighbour-list build
   /// Per slot, the semi-implicit drag factor s_i = 1 / (1 + dt (a_i + b_i |v_i|)) of this step
   /// (1 in clear water and on walls); the corrector scales the pressure acceleration by it, so

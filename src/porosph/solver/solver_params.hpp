@@ -14,6 +14,8 @@ namespace porosph {
 struct SolverParams {
   Real rho0 = 1000.0;          ///< reference density of water [kg/m^3]
   Real nu = 1.0e-6;            ///< kinematic viscosity [m^2/s]
+  TurbulenceKind turbulence = TurbulenceKind::laminar;
+  Real smagorinsky_cs = 0.12;  ///< Cs [-]
   VecD gravity{};              ///< body acceleration, slope already applied [m/s^2]
   Real dx = 0.0;               ///< initial particle spacing [m]
   Real h = 0.0;                ///< smoothing length [m]

@@ -15,6 +15,7 @@
 #include <variant>
 #include <vector>
 
+#include "../test_support.hpp"
 #include "porosph/core/error.hpp"
 #include "porosph/io/case_keys.hpp"
 #include "porosph/io/case_loader.hpp"
@@ -92,20 +93,7 @@ time: {end: 1}
 )";
 
 // The smallest valid case: everything else takes its default.
-const char* const kMinimalCase = R"(numerics: {dx: 0.01}
-domain: {min: [0, 0], max: [1, 1]}
-fluid: [{box: {min: [0, 0], max: [0.5, 0.5]}}]
-time: {end: 1}
-)";
-
-std::string error_of(const std::string& yaml) {
-  try {
-    load_case_from_string(yaml, "case.yaml");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no InputError thrown)";
-}
+const char* const kMinimalCase = test::kMinimalCaseYaml;
 
 TEST(CaseLoader, FullCaseParsesToTheGivenValues) {
   const CaseSpec s = load_case_from_string(kFullCase, "full.yaml");
@@ -357,7 +345,7 @@ class MalformedCase : public ::testing::TestWithParam<BadCase> {};
 
 TEST_P(MalformedCase, IsRejectedWithPathLineAndReason) {
   const BadCase& c = GetParam();
-  const std::string msg = error_of(c.yaml);
+  const std::string msg = test::case_error_of(c.yaml);
   EXPECT_NE(msg.find(c.path), std::string::npos) << msg;
   EXPECT_NE(msg.find(c.fragment), std::string::npos) << msg;
   if (c.line > 0) {
@@ -587,9 +575,9 @@ INSTANTIATE_TEST_SUITE_P(CaseLoader, MalformedCase, ::testing::ValuesIn(kBadCase
                          });
 
 TEST(CaseLoader, MessageFormatIsFileLineKeyReason) {
-  const std::string msg = error_of(MIN_CASE
-                                   "porous:\n  - {box: {min: [0, 0], max: [1, 1]}, "
-                                   "porosity: 1.5, d50: 0.01}\n");
+  const std::string msg = test::case_error_of(MIN_CASE
+                                              "porous:\n  - {box: {min: [0, 0], max: [1, 1]}, "
+                                              "porosity: 1.5, d50: 0.01}\n");
   EXPECT_EQ(msg, "case.yaml:6: porous[0].porosity: must be in (0, 1], got 1.5");
 }
 
@@ -644,17 +632,10 @@ TEST(CaseLoader, LoadsAFileAndNamesItInMessages) {
 // Registry, loader and documentation agree
 // ------------------------------------------------------------------------------------------
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 const std::string kDocPath = POROSPH_SOURCE_DIR "/docs/case-format.md";
 
 TEST(CaseKeys, DocumentationListsEveryKey) {
-  const std::string doc = read_text(kDocPath);
+  const std::string doc = test::read_file(kDocPath);
   ASSERT_FALSE(doc.empty()) << "cannot read " << kDocPath;
   for (const auto& k : case_key_docs()) {
     EXPECT_NE(doc.find("`" + k.path + "`"), std::string::npos) << k.path << " not in " << kDocPath;
@@ -679,7 +660,7 @@ TEST(CaseKeys, EveryEntryIsComplete) {
 
 TEST(CaseKeys, LoaderRejectsKeysNotInTheRegistry) {
   ASSERT_EQ(find_case_key("numerics.ppe.preconditioner"), nullptr);
-  const std::string msg = error_of(
+  const std::string msg = test::case_error_of(
       "numerics:\n  dx: 0.01\n  ppe: {preconditioner: jacobi}\n" MIN_DOMAIN MIN_FLUID MIN_TIME);
   EXPECT_NE(msg.find("case.yaml:3: numerics.ppe.preconditioner: unknown key"), std::string::npos)
       << msg;
@@ -768,7 +749,7 @@ TEST(CaseKeys, RegistryDefaultsAreTheCaseSpecDefaults) {
 
 /// The complete example of docs/case-format.md is a valid case.
 TEST(CaseKeys, DocumentedExampleLoads) {
-  const std::string doc = read_text(kDocPath);
+  const std::string doc = test::read_file(kDocPath);
   const auto heading = doc.find("## Complete example");
   ASSERT_NE(heading, std::string::npos);
   const auto start = doc.find("```yaml\n", heading);

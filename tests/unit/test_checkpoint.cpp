@@ -4,50 +4,31 @@
 // without a gap or a duplicate.
 
 #include <gtest/gtest.h>
-#include <omp.h>
 
 #include <bit>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <map>
 
+#include "../test_support_sim.hpp"
 #include "porosph/app/runner.hpp"
 #include "porosph/app/simulation.hpp"
 #include "porosph/core/error.hpp"
 #include "porosph/io/checkpoint.hpp"
-#include "../test_support.hpp"
 
 namespace porosph {
 namespace {
 
 namespace fs = std::filesystem;
 
-// The tiny tank of tests/python/check_vtk_readback.py: 50 fluid and 108 wall particles.
-const std::string kTank = R"(name: tank
-domain: {min: [-0.05, -0.05], max: [0.15, 0.15]}
-physics: {gravity: [0, -9.81], density: 1000, viscosity: 1.0e-6}
-numerics: {dx: 0.01}
-fluid:
-  - box: {min: [0, 0], max: [0.1, 0.05]}
-    initial_velocity: {type: uniform, value: [0.3, 0.1]}
-walls:
-  - tank: {min: [0, 0], max: [0.1, 0.1], sides: [left, right, bottom]}
-output: {directory: out, interval: 0.005, checkpoint_interval: 0.0075}
-time: {end: 0.02}
-)";
+// The tiny tank of tests/python/check_vtk_readback.py, moving, with checkpoints.
+const std::string kTank =
+    test::tiny_tank_yaml("{directory: out, interval: 0.005, checkpoint_interval: 0.0075}",
+                         "    initial_velocity: {type: uniform, value: [0.3, 0.1]}\n");
 
 fs::path scratch(const std::string& name) {
-  const fs::path d = fs::path(POROSPH_BINARY_DIR) / "test_checkpoint_tmp" / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-std::string slurp(const fs::path& f) {
-  std::ifstream in(f, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  return test::fresh_directory(fs::path(POROSPH_BINARY_DIR) / "test_checkpoint_tmp" / name);
 }
 
 void spit(const fs::path& f, const std::string& bytes) {
@@ -98,15 +79,7 @@ Checkpoint sample_checkpoint() {
   return c;
 }
 
-class Checkpoints : public ::testing::Test {
- protected:
-  void SetUp() override {
-    threads_ = omp_get_max_threads();
-    omp_set_num_threads(1);
-  }
-  void TearDown() override { omp_set_num_threads(threads_); }
-  int threads_ = 1;
-};
+class Checkpoints : public test::OneThreadTest {};
 
 TEST_F(Checkpoints, RoundTripIsExact) {
   const Checkpoint c = sample_checkpoint();
@@ -204,20 +177,11 @@ TEST_F(Checkpoints, RestoreRefusesAnotherCasesParticles) {
   EXPECT_THROW(sim.restore(more, 0.0, 0, 0.0), InputError);
 }
 
-RunOptions quiet_run(const fs::path& out) {
-  RunOptions o;
-  o.out_dir = out;
-  o.quiet = true;
-  o.threads = 1;
-  return o;
-}
-
+/// Options that continue the run in `out` to `end`, quiet, on one thread.
 RunOptions resume_run(const fs::path& out, Real end) {
-  RunOptions o;
+  RunOptions o = test::quiet_run({});
   o.resume_dir = out;
   o.end_time = end;
-  o.quiet = true;
-  o.threads = 1;
   return o;
 }
 
@@ -230,21 +194,22 @@ void expect_same_output(const fs::path& a, const fs::path& b) {
   EXPECT_TRUE(same_bits(ca.time, cb.time));
   EXPECT_EQ(ca.snapshot_count, cb.snapshot_count);
   expect_same_state(ca.particles, cb.particles);
-  EXPECT_EQ(slurp(a / kCheckpointFile), slurp(b / kCheckpointFile));
-  EXPECT_EQ(slurp(a / "timeseries.csv"), slurp(b / "timeseries.csv"));
-  EXPECT_EQ(slurp(a / "particles.pvd"), slurp(b / "particles.pvd"));
+  EXPECT_EQ(test::read_file(a / kCheckpointFile), test::read_file(b / kCheckpointFile));
+  EXPECT_EQ(test::read_file(a / "timeseries.csv"), test::read_file(b / "timeseries.csv"));
+  EXPECT_EQ(test::read_file(a / "particles.pvd"), test::read_file(b / "particles.pvd"));
   for (const auto& e : fs::directory_iterator(a / "vtk"))
-    EXPECT_EQ(slurp(e.path()), slurp(b / "vtk" / e.path().filename())) << e.path();
+    EXPECT_EQ(test::read_file(e.path()), test::read_file(b / "vtk" / e.path().filename()))
+        << e.path();
 }
 
 TEST_F(Checkpoints, RunResumeContinuesTheSeriesWithoutGapOrDuplicate) {
   const CaseSpec spec = test::case_from_yaml(kTank);
   const fs::path root = scratch("run");
-  const RunResult straight = run_case(spec, quiet_run(root / "straight"));
+  const RunResult straight = run_case(spec, test::quiet_run(root / "straight"));
   EXPECT_FALSE(straight.interrupted);
 
   // Half the run (t = 0.01 is an output time, so both runs take the same steps), then resume.
-  RunOptions half = quiet_run(root / "split");
+  RunOptions half = test::quiet_run(root / "split");
   half.end_time = 0.01;
   run_case(spec, half);
   const RunResult rest = run_case(spec, resume_run(root / "split", spec.time.end));
@@ -258,13 +223,13 @@ TEST_F(Checkpoints, RunResumeContinuesTheSeriesWithoutGapOrDuplicate) {
 TEST_F(Checkpoints, ResumeFallsBackToThePreviousCheckpointWhenTheNewestIsCorrupt) {
   const CaseSpec spec = test::case_from_yaml(kTank);
   const fs::path root = scratch("fallback");
-  run_case(spec, quiet_run(root / "straight"));
+  run_case(spec, test::quiet_run(root / "straight"));
   // Stop at t = 0.015: checkpoints at 0.0075 (previous) and 0.015 (newest), output to 0.015.
-  RunOptions part = quiet_run(root / "split");
+  RunOptions part = test::quiet_run(root / "split");
   part.end_time = 0.015;
   run_case(spec, part);
   const fs::path newest = root / "split" / kCheckpointFile;
-  std::string bytes = slurp(newest);
+  std::string bytes = test::read_file(newest);
   bytes[bytes.size() / 3] ^= 0x01;
   spit(newest, bytes);
   // Resuming from 0.0075 drops the snapshots and rows written after it, then redoes them.
@@ -275,7 +240,7 @@ TEST_F(Checkpoints, ResumeFallsBackToThePreviousCheckpointWhenTheNewestIsCorrupt
 TEST_F(Checkpoints, ResumeRefusesAnotherCaseAndCorruptCheckpoints) {
   const CaseSpec spec = test::case_from_yaml(kTank);
   const fs::path root = scratch("refuse");
-  RunOptions part = quiet_run(root / "run");
+  RunOptions part = test::quiet_run(root / "run");
   part.end_time = 0.01;
   run_case(spec, part);
   CaseSpec other = spec;
@@ -288,7 +253,7 @@ TEST_F(Checkpoints, ResumeRefusesAnotherCaseAndCorruptCheckpoints) {
         << e.what();
   }
   for (const char* f : {kCheckpointFile, kPreviousCheckpointFile}) {
-    std::string bytes = slurp(root / "run" / f);
+    std::string bytes = test::read_file(root / "run" / f);
     bytes.resize(bytes.size() - 1);
     spit(root / "run" / f, bytes);
   }

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "../test_support_sim.hpp"
 #include "porosph/app/grid_output.hpp"
 #include "porosph/core/error.hpp"
 #include "porosph/io/case_loader.hpp"
@@ -29,28 +30,11 @@ Real linear_v(const VecD& r) { return -1.0 + 4.0 * r[0] + 0.5 * r[1]; }
 /// Fluid particles on a dx lattice of [0, 1]^2 with U = 2 + 3x - 5y, V = -1 + 4x + 0.5y,
 /// p = U, n = 0.5 + 0.1 x; the exact vorticity is dV/dx - dU/dy = 4 + 5 = 9.
 ParticleStore linear_lattice(Real dx, Real rho0, Real scale = 1.0) {
-  ParticleStore ps;
-  const int n = static_cast<int>(std::lround(1.0 / dx));
-  std::int64_t id = 0;
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) {
-      const VecD r{{(i + 0.5) * dx, (j + 0.5) * dx}};
-      ps.push_back(r, VecD{{scale * linear(r), scale * linear_v(r)}}, rho0 * dx * dx,
-                   ParticleKind::fluid, id++, 0.5 + 0.1 * r[0]);
-    }
-  }
-  for (std::size_t k = 0; k < ps.size(); ++k) {
-    ps.p[k] = linear(ps.r[k]);
-    ps.rho[k] = rho0;
-  }
-  return ps;
-}
-
-Periodicity unit_box(Real size = 1.0) {
-  Periodicity per;
-  per.lo = VecD{{0, 0}};
-  per.hi = VecD{{size, size}};
-  return per;
+  const auto velocity = [&](const VecD& r) {
+    return VecD{{scale * linear(r), scale * linear_v(r)}};
+  };
+  const auto porosity = [](const VecD& r) { return 0.5 + 0.1 * r[0]; };
+  return test::unit_square_lattice(dx, rho0, velocity, linear, porosity);
 }
 
 GridSpec interior_grid() {
@@ -68,7 +52,7 @@ TEST(GridOutput, InterpolationReproducesALinearField) {
   const ParticleStore ps = linear_lattice(dx, 1000.0);
   const GridSpec g = interior_grid();
   for (const Kernel& k : {Kernel{CubicSpline(1.3 * dx)}, Kernel{WendlandC2(1.3 * dx)}}) {
-    const ProbeSampler sampler(ps, k, unit_box(), 1000.0);
+    const ProbeSampler sampler(ps, k, test::square_domain(), 1000.0);
     const GridFields f = sample_grid(g, sampler);
     ASSERT_EQ(f.u.size(), static_cast<std::size_t>(g.nx * g.ny));
     for (int j = 0; j < g.ny; ++j) {
@@ -89,7 +73,7 @@ TEST(GridOutput, InterpolationReproducesALinearField) {
 TEST(GridOutput, DryNodesAreNaNAndVorticityGoesOneSided) {
   const Real dx = 0.02;
   const ParticleStore ps = linear_lattice(dx, 1000.0);
-  const ProbeSampler sampler(ps, Kernel{CubicSpline(1.3 * dx)}, unit_box(2.0), 1000.0);
+  const ProbeSampler sampler(ps, Kernel{CubicSpline(1.3 * dx)}, test::square_domain(2.0), 1000.0);
   GridSpec g;  // nodes 0.1 ... 1.9: the upper part is above the fluid
   g.lo = Vec2{{0.1, 0.1}};
   g.hi = Vec2{{1.9, 1.9}};
@@ -144,13 +128,6 @@ TEST(GridOutput, MeanIsWelfordOverWetSamples) {
   EXPECT_NEAR(m.mean_u[1], 5.0, 1e-12);
 }
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 /// The rows of grid/mean.csv as numbers.
 std::vector<std::vector<double>> read_rows(const fs::path& p) {
   std::ifstream in(p);
@@ -170,13 +147,13 @@ std::vector<std::vector<double>> read_rows(const fs::path& p) {
 }
 
 TEST(GridOutput, RecorderWritesSnapshotsMeanAndResumes) {
-  const fs::path dir = fs::path(POROSPH_BINARY_DIR) / "test_grid_output_recorder";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir =
+      test::fresh_directory(fs::path(POROSPH_BINARY_DIR) / "test_grid_output_recorder");
   const Real dx = 0.05;
   const ParticleStore ps1 = linear_lattice(dx, 1000.0, 1.0);
   const ParticleStore ps3 = linear_lattice(dx, 1000.0, 3.0);
   const Kernel k{CubicSpline(1.3 * dx)};
+  const Periodicity box = test::square_domain();
   GridSpec g;
   g.lo = Vec2{{0.2, 0.2}};
   g.hi = Vec2{{0.8, 0.7}};
@@ -186,27 +163,27 @@ TEST(GridOutput, RecorderWritesSnapshotsMeanAndResumes) {
   const AveragingSpec window{0.5, 2.0};
   {
     GridRecorder rec(dir, g, window, false, 0.0);
-    rec.snapshot(0.0, ProbeSampler(ps1, k, unit_box(), 1000.0));
-    rec.accumulate(0.0, ProbeSampler(ps1, k, unit_box(), 1000.0));  // outside the window
-    rec.accumulate(1.0, ProbeSampler(ps1, k, unit_box(), 1000.0));
-    rec.snapshot(1.0, ProbeSampler(ps1, k, unit_box(), 1000.0));
+    rec.snapshot(0.0, ProbeSampler(ps1, k, box, 1000.0));
+    rec.accumulate(0.0, ProbeSampler(ps1, k, box, 1000.0));  // outside the window
+    rec.accumulate(1.0, ProbeSampler(ps1, k, box, 1000.0));
+    rec.snapshot(1.0, ProbeSampler(ps1, k, box, 1000.0));
     rec.save_state(1.0);
     // Samples after the checkpoint that a resume must forget.
-    rec.accumulate(1.5, ProbeSampler(ps3, k, unit_box(), 1000.0));
-    rec.snapshot(1.5, ProbeSampler(ps3, k, unit_box(), 1000.0));
+    rec.accumulate(1.5, ProbeSampler(ps3, k, box, 1000.0));
+    rec.snapshot(1.5, ProbeSampler(ps3, k, box, 1000.0));
   }
   EXPECT_TRUE(fs::exists(dir / "grid/grid_000002.vti"));
   {
     GridRecorder rec(dir, g, window, true, 1.0);
-    rec.accumulate(1.5, ProbeSampler(ps3, k, unit_box(), 1000.0));
-    rec.snapshot(1.5, ProbeSampler(ps3, k, unit_box(), 1000.0));
-    rec.accumulate(2.5, ProbeSampler(ps3, k, unit_box(), 1000.0));  // outside the window
+    rec.accumulate(1.5, ProbeSampler(ps3, k, box, 1000.0));
+    rec.snapshot(1.5, ProbeSampler(ps3, k, box, 1000.0));
+    rec.accumulate(2.5, ProbeSampler(ps3, k, box, 1000.0));  // outside the window
     rec.finish(2.5);
   }
-  const std::string pvd = read_text(dir / "grid.pvd");
+  const std::string pvd = test::read_file(dir / "grid.pvd");
   EXPECT_NE(pvd.find("file=\"grid/grid_000002.vti\""), std::string::npos) << pvd;
   EXPECT_EQ(pvd.find("grid_000003"), std::string::npos) << pvd;
-  const std::string vti = read_text(dir / "grid/grid_000002.vti");
+  const std::string vti = test::read_file(dir / "grid/grid_000002.vti");
   EXPECT_NE(vti.find("<ImageData WholeExtent=\"0 6 0 5 0 0\" Origin=\"0.20000000000000001 "
                      "0.20000000000000001 0\" Spacing=\"0.10000000000000001 "
                      "0.10000000000000001 1\">"),
@@ -232,20 +209,7 @@ TEST(GridOutput, RecorderWritesSnapshotsMeanAndResumes) {
   EXPECT_TRUE(fs::exists(dir / "grid/mean.vti"));
 }
 
-const std::string kBase =
-    "numerics: {dx: 0.01}\n"
-    "domain: {min: [0, 0], max: [1, 1]}\n"
-    "fluid: [{box: {min: [0, 0], max: [0.5, 0.5]}}]\n"
-    "time: {end: 1}\n";
-
-std::string error_of(const std::string& output) {
-  try {
-    (void)load_case_from_string(kBase + output, "case.yaml");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+const std::string kBase = test::kMinimalCaseYaml;
 
 TEST(GridOutput, CaseKeysLoadAndRoundTrip) {
   const CaseSpec s = load_case_from_string(
@@ -263,10 +227,7 @@ TEST(GridOutput, CaseKeysLoadAndRoundTrip) {
 }
 
 TEST(GridOutput, CaseKeyValidationErrors) {
-  struct Case {
-    std::string yaml, expected;
-  };
-  const std::vector<Case> cases{
+  const std::vector<test::CaseError> cases{
       {"output:\n  grid: {min: [0, 0], max: [1, 1], spacing: 0}\n",
        "case.yaml:6: output.grid.spacing: must be > 0, got 0"},
       {"output:\n  grid:\n    min: [0.5, 0]\n    max: [0.2, 1]\n    spacing: 0.1\n",
@@ -282,10 +243,7 @@ TEST(GridOutput, CaseKeyValidationErrors) {
       {"output:\n  grid: {min: [0, 0], max: [1, 1]}\n",
        "case.yaml:6: output.grid.spacing: required key is missing"},
   };
-  for (const auto& c : cases) {
-    const std::string msg = error_of(c.yaml);
-    EXPECT_NE(msg.find(c.expected), std::string::npos) << "got: " << msg << "\nwanted: " << c.expected;
-  }
+  test::expect_case_errors(kBase, cases);
 }
 
 }  // namespace

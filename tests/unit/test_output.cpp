@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "../test_support.hpp"
 #include "porosph/core/error.hpp"
 #include "porosph/io/atomic_file.hpp"
 #include "porosph/io/csv_writer.hpp"
@@ -30,18 +31,9 @@ namespace {
 /// A fresh, empty scratch folder named after the running test.
 fs::path scratch_dir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::path(POROSPH_BINARY_DIR) / "tests" / "unit" / "test_output_scratch" /
-                       (std::string(info->test_suite_name()) + "." + info->name());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string read_all(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return test::fresh_directory(fs::path(POROSPH_BINARY_DIR) / "tests" / "unit" /
+                               "test_output_scratch" /
+                               (std::string(info->test_suite_name()) + "." + info->name()));
 }
 
 /// Lines of a text file, without their '\n'.
@@ -62,13 +54,7 @@ bool has_temp_file(const fs::path& dir) {
 /// Runs `f`, expects IoError, and returns its message.
 template <class F>
 std::string io_error_message(F f) {
-  try {
-    f();
-  } catch (const IoError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no IoError thrown";
-  return {};
+  return test::message_of<IoError>(f, "no IoError thrown");
 }
 
 /// 17 particles, 12 fluid and 5 wall interleaved (slots 2, 5, 8, 11, 14 are walls), every
@@ -95,7 +81,7 @@ struct Vtp {
   std::string blob;
 
   explicit Vtp(const fs::path& file) {
-    const std::string all = read_all(file);
+    const std::string all = test::read_file(file);
     const std::size_t tag = all.find("<AppendedData encoding=\"raw\">");
     const std::size_t mark = all.find('_', tag);
     if (tag == std::string::npos || mark == std::string::npos)
@@ -266,7 +252,7 @@ TEST(VtkWriter, UnwritableDirectoryThrowsIoErrorNamingTheFile) {
       io_error_message([&] { write_vtp(target, sample_store(), ParticleKind::fluid, 0.0); });
   EXPECT_NE(msg.find(target.string()), std::string::npos) << msg;
   EXPECT_NE(msg.find("Not a directory"), std::string::npos) << msg;
-  EXPECT_EQ(read_all(dir / "blocker"), "regular file");
+  EXPECT_EQ(test::read_file(dir / "blocker"), "regular file");
   EXPECT_FALSE(has_temp_file(dir));
 }
 
@@ -277,9 +263,9 @@ TEST(AtomicFile, WritesAndReplacesWithoutLeavingTemporaries) {
   const fs::path dir = scratch_dir();
   const std::string binary("a\0b\nc", 5);
   write_file_atomic(dir / "x.bin", binary);
-  EXPECT_EQ(read_all(dir / "x.bin"), binary);
+  EXPECT_EQ(test::read_file(dir / "x.bin"), binary);
   write_file_atomic(dir / "x.bin", "second");
-  EXPECT_EQ(read_all(dir / "x.bin"), "second");
+  EXPECT_EQ(test::read_file(dir / "x.bin"), "second");
   write_file_atomic(dir / "x.bin", "");
   EXPECT_EQ(fs::file_size(dir / "x.bin"), 0u);
   EXPECT_FALSE(has_temp_file(dir));
@@ -296,7 +282,7 @@ TEST(AtomicFile, FailureLeavesExistingTargetUntouched) {
   fs::create_directory(tmp);
   const std::string msg = io_error_message([&] { write_file_atomic(target, "new content"); });
   EXPECT_NE(msg.find(target.string()), std::string::npos) << msg;
-  EXPECT_EQ(read_all(target), "old content");
+  EXPECT_EQ(test::read_file(target), "old content");
   fs::remove(tmp);
   EXPECT_FALSE(has_temp_file(dir));
 }
@@ -310,7 +296,7 @@ TEST(AtomicFile, FailedRenameRemovesTheTemporary) {
   const std::string msg = io_error_message([&] { write_file_atomic(target, "bytes"); });
   EXPECT_NE(msg.find(target.string()), std::string::npos) << msg;
   EXPECT_NE(msg.find("rename"), std::string::npos) << msg;
-  EXPECT_EQ(read_all(target / "inside"), "kept");
+  EXPECT_EQ(test::read_file(target / "inside"), "kept");
   EXPECT_FALSE(has_temp_file(dir));
 }
 
@@ -347,7 +333,7 @@ TEST(PvdSeries, WritesOneDataSetPerEntryAndResumes) {
       pvd.add(times[k], "vtk/fluid_" + std::to_string(k) + ".vtp");
     EXPECT_EQ(pvd.entries().size(), times.size());
   }
-  const std::string xml = read_all(dir / "particles.pvd");
+  const std::string xml = test::read_file(dir / "particles.pvd");
   EXPECT_EQ(xml.rfind("<?xml version=\"1.0\"?>", 0), 0u);
   EXPECT_NE(xml.find("<VTKFile type=\"Collection\""), std::string::npos);
   std::size_t datasets = 0;
@@ -374,7 +360,7 @@ TEST(PvdSeries, EscapesPathsAndTruncatesForRestart) {
   pvd.add(0.0, "a&b/\"q\"<1>.vtp");
   pvd.add(0.5, "b.vtp");
   pvd.add(1.0, "c.vtp");
-  EXPECT_EQ(read_all(dir / "s.pvd").find("a&b"), std::string::npos);  // escaped on disk
+  EXPECT_EQ(test::read_file(dir / "s.pvd").find("a&b"), std::string::npos);  // escaped on disk
   pvd.truncate_after(0.5);
   const PvdSeries back = PvdSeries::resume(dir / "s.pvd");
   ASSERT_EQ(back.entries().size(), 2u);

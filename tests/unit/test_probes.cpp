@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "../test_support_sim.hpp"
 #include "porosph/app/probes.hpp"
 #include "porosph/core/error.hpp"
 #include "porosph/io/case_loader.hpp"
@@ -19,35 +20,16 @@ Real linear(const VecD& r) { return 2.0 + 3.0 * r[0] - 5.0 * r[1]; }
 
 /// Fluid particles on a dx lattice of [0, 1]^2 carrying f = 2 + 3x - 5y in U, p and -f in V.
 ParticleStore linear_lattice(Real dx, Real rho0) {
-  ParticleStore ps;
-  const int n = static_cast<int>(std::lround(1.0 / dx));
-  std::int64_t id = 0;
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) {
-      const VecD r{{(i + 0.5) * dx, (j + 0.5) * dx}};
-      const Real f = linear(r);
-      ps.push_back(r, VecD{{f, -f}}, rho0 * dx * dx, ParticleKind::fluid, id++, 0.5 + 0.1 * r[0]);
-    }
-  }
-  for (std::size_t k = 0; k < ps.size(); ++k) {
-    ps.p[k] = linear(ps.r[k]);
-    ps.rho[k] = rho0;
-  }
-  return ps;
-}
-
-Periodicity unit_box() {
-  Periodicity per;
-  per.lo = VecD{{0, 0}};
-  per.hi = VecD{{1, 1}};
-  return per;
+  const auto velocity = [](const VecD& r) { return VecD{{linear(r), -linear(r)}}; };
+  const auto porosity = [](const VecD& r) { return 0.5 + 0.1 * r[0]; };
+  return test::unit_square_lattice(dx, rho0, velocity, linear, porosity);
 }
 
 TEST(Probes, LinearCorrectedReproducesALinearField) {
   const Real dx = 0.02;
   const ParticleStore ps = linear_lattice(dx, 1000.0);
   for (const Kernel& k : {Kernel{CubicSpline(1.3 * dx)}, Kernel{WendlandC2(1.3 * dx)}}) {
-    const ProbeSampler sampler(ps, k, unit_box(), 1000.0);
+    const ProbeSampler sampler(ps, k, test::square_domain(), 1000.0);
     for (const Vec2 x : {Vec2{{0.3137, 0.4521}}, Vec2{{0.5, 0.5}}, Vec2{{0.711, 0.2093}},
                          Vec2{{0.123, 0.877}}}) {
       const ProbeSample s = sampler.at(x, ProbeInterpolation::linear_corrected);
@@ -62,7 +44,7 @@ TEST(Probes, LinearCorrectedReproducesALinearField) {
 TEST(Probes, ShepardIsCloseAndConstantExact) {
   const Real dx = 0.02;
   const ParticleStore ps = linear_lattice(dx, 1000.0);
-  const ProbeSampler sampler(ps, Kernel{CubicSpline(1.3 * dx)}, unit_box(), 1000.0);
+  const ProbeSampler sampler(ps, Kernel{CubicSpline(1.3 * dx)}, test::square_domain(), 1000.0);
   const Vec2 x{{0.3137, 0.4521}};
   const ProbeSample s = sampler.at(x, ProbeInterpolation::shepard);
   // Zeroth-order: off-lattice the error is O(dx |grad f|), not exact.
@@ -72,7 +54,7 @@ TEST(Probes, ShepardIsCloseAndConstantExact) {
 TEST(Probes, DryPointHasNoValue) {
   const Real dx = 0.02;
   const ParticleStore ps = linear_lattice(dx, 1000.0);
-  Periodicity per = unit_box();
+  Periodicity per = test::square_domain();
   per.hi = VecD{{2, 2}};  // the fluid fills [0, 1]^2 of a larger domain
   const ProbeSampler sampler(ps, Kernel{CubicSpline(1.3 * dx)}, per, 1000.0);
   EXPECT_TRUE(std::isnan(sampler.at(Vec2{{1.5, 1.5}}, ProbeInterpolation::linear_corrected).u));
@@ -115,21 +97,7 @@ TEST(Probes, MeanAndRmsOfASyntheticSeries) {
   EXPECT_TRUE(std::isnan(section_mean(rows, ys, 5.0, 6.0).u_mean[0]));
 }
 
-const std::string kBase =
-    "numerics: {dx: 0.01}\n"
-    "domain: {min: [0, 0], max: [1, 1]}\n"
-    "fluid: [{box: {min: [0, 0], max: [0.5, 0.5]}}]\n"
-    "time: {end: 1}\n"
-    "output: {interval: 0.05}\n";
-
-std::string error_of(const std::string& probes) {
-  try {
-    (void)load_case_from_string(kBase + probes, "case.yaml");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+const std::string kBase = std::string(test::kMinimalCaseYaml) + "output: {interval: 0.05}\n";
 
 TEST(Probes, CaseKeysLoadWithDefaults) {
   const CaseSpec s = load_case_from_string(
@@ -150,10 +118,7 @@ TEST(Probes, CaseKeysLoadWithDefaults) {
 }
 
 TEST(Probes, CaseKeyValidationErrors) {
-  struct Case {
-    std::string yaml, expected;
-  };
-  const std::vector<Case> cases{
+  const std::vector<test::CaseError> cases{
       {"probes:\n  points:\n    - {name: a, at: [0.1, 0.1]}\n    - {name: a, at: [0.2, 0.2]}\n",
        "case.yaml:9: probes.points[1].name: name 'a' is already used by probes.points[0]"},
       {"probes:\n  sections: [{name: s, x: 0.1, y_min: 0, y_max: 0.5, count: 1}]\n",
@@ -169,12 +134,10 @@ TEST(Probes, CaseKeyValidationErrors) {
       {"probes:\n  interval: 0\n", "case.yaml:7: probes.interval: must be > 0, got 0"},
       {"probes:\n  averaging: {start: 0.5, end: 0.2}\n",
        "case.yaml:7: probes.averaging.end: must be > probes.averaging.start (0.5), got 0.2"},
-      {"probes:\n  pionts: []\n", "case.yaml:7: probes.pionts: unknown key; did you mean 'points'?"},
+      {"probes:\n  pionts: []\n",
+       "case.yaml:7: probes.pionts: unknown key; did you mean 'points'?"},
   };
-  for (const auto& c : cases) {
-    const std::string msg = error_of(c.yaml);
-    EXPECT_NE(msg.find(c.expected), std::string::npos) << "got: " << msg << "\nwanted: " << c.expected;
-  }
+  test::expect_case_errors(kBase, cases);
 }
 
 }  // namespace

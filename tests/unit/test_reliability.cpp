@@ -5,63 +5,38 @@
 // tests/python/test_cli_reliability.py.
 
 #include <gtest/gtest.h>
-#include <omp.h>
 
 #include <filesystem>
 #include <limits>
 #include <string>
 
+#include "../test_support_sim.hpp"
 #include "porosph/app/runner.hpp"
 #include "porosph/app/simulation.hpp"
 #include "porosph/core/error.hpp"
 #include "porosph/io/checkpoint.hpp"
-#include "../test_support.hpp"
 
 namespace porosph {
 namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kTank = R"(name: tank
-domain: {min: [-0.05, -0.05], max: [0.15, 0.15]}
-physics: {gravity: [0, -9.81], density: 1000, viscosity: 1.0e-6}
-numerics: {dx: 0.01}
-fluid:
-  - box: {min: [0, 0], max: [0.1, 0.05]}
-walls:
-  - tank: {min: [0, 0], max: [0.1, 0.1], sides: [left, right, bottom]}
-output: {directory: out, interval: 0.01}
-time: {end: 0.02}
-)";
+const std::string kTank = test::tiny_tank_yaml("{directory: out, interval: 0.01}");
 
 /// kTank with `from` replaced by `to` (exactly once).
 std::string tank_with(const std::string& from, const std::string& to) {
-  std::string s = kTank;
-  const auto at = s.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) s.replace(at, from.size(), to);
-  return s;
+  return test::replace_once(kTank, from, to);
 }
 
-class Failures : public ::testing::Test {
- protected:
-  void SetUp() override {
-    threads_ = omp_get_max_threads();
-    omp_set_num_threads(1);
-  }
-  void TearDown() override { omp_set_num_threads(threads_); }
-  int threads_ = 1;
-};
+class Failures : public test::OneThreadTest {};
 
 /// Steps until the run fails; returns the message (fails the test if it does not).
 std::string instability_of(Simulation& sim, int max_steps = 50) {
-  try {
-    for (int s = 0; s < max_steps; ++s) sim.step(1.0);
-  } catch (const InstabilityError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no InstabilityError in " << max_steps << " steps";
-  return "";
+  return test::message_of<InstabilityError>(
+      [&] {
+        for (int s = 0; s < max_steps; ++s) sim.step(1.0);
+      },
+      "no InstabilityError in " + std::to_string(max_steps) + " steps");
 }
 
 void expect_has(const std::string& msg, const std::string& part) {
@@ -148,12 +123,8 @@ TEST_F(Failures, RunKeepsTheFailedStateAndTheLastGoodCheckpoint) {
   fs::remove_all(out);
   CaseSpec spec = test::case_from_yaml(tank_with("gravity: [0, -9.81]", "gravity: [0, 1.0e5]"));
   spec.output.checkpoint_interval = 2e-4;
-  RunOptions opt;
-  opt.out_dir = out;
-  opt.quiet = true;
-  opt.threads = 1;
   try {
-    run_case(spec, opt);
+    run_case(spec, test::quiet_run(out));
     ADD_FAILURE() << "the run did not fail";
   } catch (const InstabilityError& e) {
     expect_has(e.what(), "left the domain");
@@ -173,14 +144,10 @@ TEST_F(Failures, RunKeepsTheFailedStateAndTheLastGoodCheckpoint) {
 
 // --- geometry that cannot be filled ------------------------------------------------------
 
+/// The message of the InputError that building a Simulation of `yaml` throws.
 std::string input_error_of(const std::string& yaml) {
-  try {
-    Simulation sim(test::case_from_yaml(yaml));
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "accepted:\n" << yaml;
-  return "";
+  return test::message_of<InputError>([&] { Simulation sim(test::case_from_yaml(yaml)); },
+                                      "accepted:\n" + yaml);
 }
 
 TEST(Geometry, RegionThinnerThanTheSpacingIsRefused) {

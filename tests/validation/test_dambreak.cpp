@@ -8,7 +8,7 @@
 
 #include <cmath>
 
-#include "../test_support.hpp"
+#include "../test_support_sim.hpp"
 #include "porosph/app/simulation.hpp"
 #include "porosph/io/case_loader.hpp"
 
@@ -43,7 +43,7 @@ TEST_P(DamBreak, SurgeFrontAgainstKoshizukaOka) {
     const Real T = row[0], Z_ref = row[1];
     if (T > 3.0) continue;
     const Real t = T / std::sqrt(2 * g / a);
-    while (sim.time() < t - 1e-12) sim.step(t - sim.time());
+    test::run_until(sim, t);
     const Real Z = front_position(sim.particles(), dx) / a;
     EXPECT_NEAR(Z, Z_ref, 0.15 * Z_ref) << "T* = " << T;
     ++compared;

@@ -32,7 +32,7 @@
 #include <string>
 #include <vector>
 
-#include "../test_support.hpp"
+#include "../test_support_sim.hpp"
 #include "porosph/app/simulation.hpp"
 #include "porosph/core/error.hpp"
 #include "porosph/physics/damping_zone.hpp"
@@ -177,13 +177,9 @@ TEST(flume, RelaxationIsExactOverAStep) {
 // ---------------------------------------------------------------------------------------------
 // Case keys
 
+/// The message of the InputError that loading `yaml` throws.
 std::string error_of(const std::string& yaml) {
-  try {
-    (void)test::case_from_yaml(yaml);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  return test::case_error_of(yaml, "test-case.yaml");
 }
 
 TEST(flume, LoaderValidatesTheDampingZone) {
@@ -195,10 +191,7 @@ TEST(flume, LoaderValidatesTheDampingZone) {
   EXPECT_EQ(s.flow.damping_zone->x_max, 1.0);
   EXPECT_EQ(s.flow.damping_zone->profile, InflowProfile::uniform);
   auto replaced = [&](const std::string& from, const std::string& to) {
-    std::string t = good;
-    const auto at = t.find(from);
-    EXPECT_NE(at, std::string::npos) << from;
-    return t.replace(at, from.size(), to);
+    return test::replace_once(good, from, to);
   };
   EXPECT_NE(error_of(replaced("periodic: [true, false]", "periodic: [false, false]"))
                 .find("flow.damping_zone: a damping zone needs a periodic x axis"),
@@ -234,15 +227,6 @@ TEST(flume, LoaderValidatesTheDampingZone) {
 // ---------------------------------------------------------------------------------------------
 // Runs
 
-/// Steps to t_end, calling f(sim, st) after every step.
-template <class F>
-void run_until(Simulation& sim, Real t_end, F&& f) {
-  while (sim.time() < t_end - 1e-12) {
-    const StepStats st = sim.step(t_end - sim.time());
-    f(sim, st);
-  }
-}
-
 TEST(flume, DISABLED_DampingZoneHoldsTheInflowVelocity) {
   // 1 m x 0.1 m channel, at rest at t = 0; zone 0.7-1.0 m, tau 0.1 s. The zone is the only
   // force along x: it must bring the inflow to U0 and hold it there.
@@ -253,7 +237,7 @@ TEST(flume, DISABLED_DampingZoneHoldsTheInflowVelocity) {
   Real worst = 0, sum = 0;
   int n = 0;
   std::size_t fewest = 1000;
-  run_until(sim, kEnd, [&](const Simulation& s, const StepStats& st) {
+  test::run_until(sim, kEnd, [&](const Simulation& s, const StepStats& st) {
     if (s.time() < kSpinUp) return;
     worst = std::max(worst, std::abs(st.inflow.u_mean - c.u0));
     sum += st.inflow.u_mean;
@@ -275,7 +259,7 @@ TEST(flume, DISABLED_OpenChannelKeepsVolumeAndSteadyVelocity) {
   const Real area0 = area_under_surface(sim.particles(), c.length, c.dx);
   constexpr Real kEnd = 4.0;
   Real worst_vol = 0, worst_area = 0, u_half = 0;
-  run_until(sim, kEnd, [&](const Simulation& s, const StepStats&) {
+  test::run_until(sim, kEnd, [&](const Simulation& s, const StepStats&) {
     worst_vol = std::max(worst_vol, std::abs(s.totals().volume - vol0) / vol0);
     worst_area =
         std::max(worst_area, std::abs(area_under_surface(s.particles(), c.length, c.dx) - area0) / area0);
@@ -328,7 +312,7 @@ TEST(flume, DISABLED_PorousBlockKeepsVolumeAndInterfaceNumberDensity) {
   expected /= dx * dx;
   const Real vol0 = sim.totals().volume;
   Real worst_vol = 0, worst_band = 0, next_sample = 0;
-  run_until(sim, 10.0, [&](const Simulation& s, const StepStats&) {
+  test::run_until(sim, 10.0, [&](const Simulation& s, const StepStats&) {
     worst_vol = std::max(worst_vol, std::abs(s.totals().volume - vol0) / vol0);
     if (s.time() < next_sample - 1e-9) return;
     next_sample += 0.5;

@@ -14,7 +14,7 @@
 #include <cmath>
 #include <string>
 
-#include "../test_support.hpp"
+#include "../test_support_sim.hpp"
 #include "porosph/app/simulation.hpp"
 
 namespace porosph {
@@ -23,18 +23,7 @@ namespace {
 constexpr Real kH = 0.1, kG = 9.81, kRho = 1000.0;
 
 std::string tank_case(const std::string& numerics, const std::string& nu) {
-  return R"(
-name: hydrostatic
-domain: {min: [-0.02, -0.02], max: [0.22, 0.16]}
-physics: {gravity: [0, -9.81], density: 1000, viscosity: )" +
-         nu + R"(}
-numerics: )" + numerics + R"(
-fluid:
-  - box: {min: [0, 0], max: [0.2, 0.1]}
-walls:
-  - tank: {min: [0, 0], max: [0.2, 0.15], sides: [left, right, bottom]}
-time: {end: 1.0}
-)";
+  return test::water_tank_yaml("hydrostatic", numerics, nu);
 }
 
 struct StillResult {
@@ -46,10 +35,9 @@ struct StillResult {
 StillResult run_tank(const CaseSpec& spec, Real t_end) {
   Simulation sim(spec);
   StillResult res{0, 0, sim.particles().count(ParticleKind::fluid), 0};
-  while (sim.time() < t_end - 1e-12) {
-    sim.step(t_end - sim.time());
-    if (sim.time() > 0.5 * t_end) res.max_speed = std::max(res.max_speed, sim.totals().max_speed);
-  }
+  test::run_until(sim, t_end, [&](const Simulation& s, const StepStats&) {
+    if (s.time() > 0.5 * t_end) res.max_speed = std::max(res.max_speed, s.totals().max_speed);
+  });
   const auto& ps = sim.particles();
   Real sum = 0;
   int cnt = 0;
@@ -64,9 +52,8 @@ StillResult run_tank(const CaseSpec& spec, Real t_end) {
 }
 
 TEST(Hydrostatic, StillWaterSchemeKeepsWaterAtRest) {
-  const CaseSpec spec = test::case_from_yaml(tank_case(
-      "{dx: 0.0025, dt_max: 2.0e-3, pressure_gradient: corrected, ppe: {operator: consistent}}",
-      "1.0e-6"));
+  const CaseSpec spec =
+      test::case_from_yaml(tank_case(test::still_water_numerics("0.0025"), "1.0e-6"));
   const StillResult r = run_tank(spec, 1.0);
   EXPECT_NEAR(r.p_bottom, kRho * kG * kH, 0.03 * kRho * kG * kH);
   EXPECT_LT(r.max_speed, 0.01 * std::sqrt(kG * kH));

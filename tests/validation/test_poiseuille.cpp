@@ -8,7 +8,7 @@
 
 #include <cmath>
 
-#include "../test_support.hpp"
+#include "../test_support_sim.hpp"
 #include "porosph/app/simulation.hpp"
 
 namespace porosph {
@@ -58,7 +58,7 @@ time: {end: 1.0}
   const Real u_scale = kF * kL * kL / kNu;
   for (const auto& [t_star, col] : checks) {
     const Real t = t_star * kL * kL / kNu;
-    while (sim.time() < t - 1e-12) sim.step(t - sim.time());
+    test::run_until(sim, t);
     const auto& ps = sim.particles();
     Real err2 = 0, ref2 = 0;
     for (std::size_t i = 0; i < ps.size(); ++i) {

@@ -25,15 +25,65 @@
 #include <string>
 #include <vector>
 
-#include "../test_support.hpp"
+#include "../test_support_sim.hpp"
 #include "porosph/app/simulation.hpp"
 
 namespace porosph {
 namespace {
 
-void run_until(Simulation& sim, Real t_end) {
-  while (sim.time() < t_end - 1e-12) sim.step(t_end - sim.time());
+/// A channel periodic along x over `lx`, water from y = 0 to y = h between two wall plates 3 dx
+/// thick, driven by the body force g along x, with a porous zone (direct closure, no
+/// Forchheimer term) from the underside of the bottom plate up to y = porous_top.
+struct PlateChannel {
+  std::string name;
+  Real dx, lx, h, g, nu, n, kp;
+  Real porous_top;
+  std::string numerics_extra;  ///< more keys of the numerics map, each after ", "
+};
+
+std::string plate_channel_case(const PlateChannel& c) {
+  const Real wall = 3 * c.dx;
+  return fmt::format(
+      R"(
+name: {name}
+domain: {{min: [0, {ylo}], max: [{lx}, {yhi}], periodic: [true, false]}}
+physics: {{gravity: [{g}, 0], density: 1000, viscosity: {nu}}}
+numerics: {{dx: {dx}, dt_max: 1.0e-2{extra}}}
+fluid:
+  - box: {{min: [0, 0], max: [{lx}, {h}]}}
+walls:
+  - box: {{min: [0, {wlo}], max: [{lx}, 0]}}
+  - box: {{min: [0, {h}], max: [{lx}, {whi}]}}
+porous:
+  - box: {{min: [0, {wlo}], max: [{lx}, {top}]}}
+    porosity: {n}
+    closure: direct
+    kp: {kp}
+    cf: 0
+time: {{end: 1.0}}
+)",
+      fmt::arg("name", c.name), fmt::arg("ylo", -wall - c.dx), fmt::arg("yhi", c.h + wall + c.dx),
+      fmt::arg("lx", c.lx), fmt::arg("g", c.g), fmt::arg("nu", c.nu), fmt::arg("dx", c.dx),
+      fmt::arg("extra", c.numerics_extra), fmt::arg("h", c.h), fmt::arg("wlo", -wall),
+      fmt::arg("whi", c.h + wall), fmt::arg("top", c.porous_top), fmt::arg("n", c.n),
+      fmt::arg("kp", c.kp));
 }
+
+/// The kernel number density rho* / (n(x_i) rho0) of the fluid particles in an interface band
+/// |y - level| < dx, against n / dx^2 (docs/porous.md §6): its extremes over every sample.
+struct BandDensity {
+  Real min = 1e30, max = 0;
+  std::size_t samples = 0;
+
+  void sample(const ParticleStore& ps, Real level, Real dx, Real rho0) {
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      if (ps.kind[i] != ParticleKind::fluid || std::abs(ps.r[i][1] - level) >= dx) continue;
+      const Real ratio = ps.rho[i] / (ps.n[i] * rho0);
+      min = std::min(min, ratio), max = std::max(max, ratio);
+      ++samples;
+    }
+  }
+};
 
 // ---------------------------------------------------------------------------------------------
 // Darcy-Forchheimer column
@@ -70,7 +120,7 @@ time: {{end: 1.0}}
     ASSERT_DOUBLE_EQ(ps.n[i], kN) << "the periodic zone has no interface";
     ASSERT_EQ(ps.zone[i], 0);
   }
-  run_until(sim, c.t_end);
+  test::run_until(sim, c.t_end);
   const Real a = kNu * kN / c.kp, b = c.cf * kN * kN / std::sqrt(c.kp);
   const Real v_exact = (-a + std::sqrt(a * a + 4.0 * b * c.gx)) / (2.0 * b);
   Real v_mean = 0, v_y = 0;
@@ -120,29 +170,10 @@ TEST_P(BrinkmanChannel, ProfileMatchesGuoZhao2002) {
   ASSERT_GT(table.size(), 10u) << "reference table missing";
   constexpr Real kH = 1.0e-3, kNu = 1.0e-6, kG = 1.0e-4, kN = 0.64;
   const Real kp = kN * c.da * kH * kH;
-  const Real dx = c.dx, lx = 12 * dx, wall = 3 * dx;
-  const CaseSpec spec = test::case_from_yaml(fmt::format(
-      R"(
-name: brinkman_channel
-domain: {{min: [0, {ylo}], max: [{lx}, {yhi}], periodic: [true, false]}}
-physics: {{gravity: [{g}, 0], density: 1000, viscosity: {nu}}}
-numerics: {{dx: {dx}, dt_max: 1.0e-2, pressure_gradient: corrected}}
-fluid:
-  - box: {{min: [0, 0], max: [{lx}, {h}]}}
-walls:
-  - box: {{min: [0, {wlo}], max: [{lx}, 0]}}
-  - box: {{min: [0, {h}], max: [{lx}, {whi}]}}
-porous:
-  - box: {{min: [0, {wlo}], max: [{lx}, {whi}]}}
-    porosity: {n}
-    closure: direct
-    kp: {kp}
-    cf: 0
-time: {{end: 1.0}}
-)",
-      fmt::arg("ylo", -wall - dx), fmt::arg("yhi", kH + wall + dx), fmt::arg("lx", lx),
-      fmt::arg("g", kG), fmt::arg("nu", kNu), fmt::arg("dx", dx), fmt::arg("h", kH),
-      fmt::arg("wlo", -wall), fmt::arg("whi", kH + wall), fmt::arg("n", kN), fmt::arg("kp", kp)));
+  const Real dx = c.dx;
+  const CaseSpec spec =
+      test::case_from_yaml(plate_channel_case({"brinkman_channel", dx, 12 * dx, kH, kG, kNu, kN, kp,
+                                               kH + 3 * dx, ", pressure_gradient: corrected"}));
   // The table's spacing (0.05 H) is coarser than the wall layer (sqrt(Da) H ~ 0.03 H at
   // Da = 0.001): interpolating it linearly at the particles errs by up to 40 % of the plateau
   // there. So the particles are compared with the closed form of the table's README,
@@ -157,7 +188,7 @@ time: {{end: 1.0}}
   Simulation sim(spec);
   // Time scale of the start-up: 1 / (nu / K + nu pi^2 / H^2); seven of them (e^-7 ~ 0.1 %).
   const Real rate = kNu / (c.da * kH * kH) + kNu * kPi * kPi / (kH * kH);
-  run_until(sim, 7.0 / rate);
+  test::run_until(sim, 7.0 / rate);
   const auto& ps = sim.particles();
   const Real u_scale = kG * kH * kH / kNu;
   Real err2 = 0, ref2 = 0;
@@ -249,30 +280,8 @@ TEST(TwoLayerChannel, ProfileMatchesRampModelAndInterfaceKeepsNumberDensity) {
   // the renormalised gradient (projection.cpp, docs/porous.md §8), which this test also guards.
   constexpr Real kH = 1.0e-3, kHb = 0.5e-3, kNu = 1.0e-6, kG = 1.0e-4, kN = 0.64, kDx = 5.0e-5;
   constexpr Real kKp = kN * 1.0e-8;
-  const Real lx = 15 * kDx, wall = 3 * kDx;
-  const CaseSpec spec = test::case_from_yaml(fmt::format(
-      R"(
-name: two_layer_channel
-domain: {{min: [0, {ylo}], max: [{lx}, {yhi}], periodic: [true, false]}}
-physics: {{gravity: [{g}, 0], density: 1000, viscosity: {nu}}}
-numerics: {{dx: {dx}, dt_max: 1.0e-2}}
-fluid:
-  - box: {{min: [0, 0], max: [{lx}, {h}]}}
-walls:
-  - box: {{min: [0, {wlo}], max: [{lx}, 0]}}
-  - box: {{min: [0, {h}], max: [{lx}, {whi}]}}
-porous:
-  - box: {{min: [0, {wlo}], max: [{lx}, {hb}]}}
-    porosity: {n}
-    closure: direct
-    kp: {kp}
-    cf: 0
-time: {{end: 1.0}}
-)",
-      fmt::arg("ylo", -wall - kDx), fmt::arg("yhi", kH + wall + kDx), fmt::arg("lx", lx),
-      fmt::arg("g", kG), fmt::arg("nu", kNu), fmt::arg("dx", kDx), fmt::arg("h", kH),
-      fmt::arg("wlo", -wall), fmt::arg("whi", kH + wall), fmt::arg("hb", kHb), fmt::arg("n", kN),
-      fmt::arg("kp", kKp)));
+  const CaseSpec spec = test::case_from_yaml(
+      plate_channel_case({"two_layer_channel", kDx, 15 * kDx, kH, kG, kNu, kN, kKp, kHb, ""}));
   constexpr std::size_t kCells = 20000;
   const std::vector<Real> ref = two_layer_reference(kH, kHb, kDx, kN, kKp, kNu, kG, kCells);
   auto v_ref = [&](Real y) {  // linear interpolation on the fine grid
@@ -300,17 +309,9 @@ time: {{end: 1.0}}
   const Real tau = std::pow(kH - kHb + std::sqrt(kKp / kN), 2) / (kPi * kPi * kNu);
   // Number density in the interface band |y - h_b| < dx: the kernel sum sum_j W_ij = rho* / m
   // of each fluid particle there against n(x_i) / dx^2, i.e. rho* / (n(x_i) rho0), every step.
-  Real nd_min = 1e30, nd_max = 0;
-  std::size_t band_samples = 0;
-  while (sim.time() < 5.0 * tau - 1e-12) {
-    sim.step(5.0 * tau - sim.time());
-    for (std::size_t i = 0; i < ps.size(); ++i) {
-      if (ps.kind[i] != ParticleKind::fluid || std::abs(ps.r[i][1] - kHb) >= kDx) continue;
-      const Real ratio = ps.rho[i] / (ps.n[i] * 1000.0);
-      nd_min = std::min(nd_min, ratio), nd_max = std::max(nd_max, ratio);
-      ++band_samples;
-    }
-  }
+  BandDensity band;
+  test::run_until(sim, 5.0 * tau,
+                  [&](const Simulation&, const StepStats&) { band.sample(ps, kHb, kDx, 1000.0); });
   Real err2 = 0, ref2 = 0, err2_sharp = 0;
   for (std::size_t i = 0; i < ps.size(); ++i) {
     if (ps.kind[i] != ParticleKind::fluid) continue;
@@ -323,15 +324,16 @@ time: {{end: 1.0}}
                   std::pow(ps.u[i][1], 2);
     ref2 += u_ref * u_ref;
   }
-  fmt::print("two-layer channel: t = {:.3f} s, relative L2 error vs the ramp model {:.4f} (vs the "
-             "sharp interface {:.4f}); interface band rho*/(n rho0) in [{:.4f}, {:.4f}] over {} "
-             "samples\n",
-             sim.time(), std::sqrt(err2 / ref2), std::sqrt(err2_sharp / ref2), nd_min, nd_max,
-             band_samples);
+  fmt::print(
+      "two-layer channel: t = {:.3f} s, relative L2 error vs the ramp model {:.4f} (vs the "
+      "sharp interface {:.4f}); interface band rho*/(n rho0) in [{:.4f}, {:.4f}] over {} "
+      "samples\n",
+      sim.time(), std::sqrt(err2 / ref2), std::sqrt(err2_sharp / ref2), band.min, band.max,
+      band.samples);
   EXPECT_LT(std::sqrt(err2 / ref2), 0.05);
-  ASSERT_GT(band_samples, 100u);
-  EXPECT_GT(nd_min, 0.9) << "voids in the interface band";
-  EXPECT_LT(nd_max, 1.1) << "clustering in the interface band";
+  ASSERT_GT(band.samples, 100u);
+  EXPECT_GT(band.min, 0.9) << "voids in the interface band";
+  EXPECT_LT(band.max, 1.1) << "clustering in the interface band";
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -396,22 +398,11 @@ constexpr Real kTankH = 0.1, kLayer = 0.03, kGrav = 9.81, kRho = 1000.0;
 
 std::string porous_tank_case(const std::string& numerics, const std::string& nu) {
   // The zone reaches into the bed wall so that the bed is no porous/clear interface.
-  return R"(
-name: porous_hydrostatic
-domain: {min: [-0.02, -0.02], max: [0.22, 0.16]}
-physics: {gravity: [0, -9.81], density: 1000, viscosity: )" +
-         nu + R"(}
-numerics: )" + numerics + R"(
-fluid:
-  - box: {min: [0, 0], max: [0.2, 0.1]}
-walls:
-  - tank: {min: [0, 0], max: [0.2, 0.15], sides: [left, right, bottom]}
-porous:
-  - box: {min: [-0.02, -0.02], max: [0.22, 0.03]}
-    porosity: 0.49
-    d50: 0.0159
-time: {end: 1.0}
-)";
+  return test::water_tank_yaml("porous_hydrostatic", numerics, nu,
+                               "porous:\n"
+                               "  - box: {min: [-0.02, -0.02], max: [0.22, 0.03]}\n"
+                               "    porosity: 0.49\n"
+                               "    d50: 0.0159\n");
 }
 
 struct PorousTankResult {
@@ -420,10 +411,7 @@ struct PorousTankResult {
   Real p_mean_ratio = 0;    ///< mean p / (rho0 g (H - y)) over the same particles
   Real dpdy = 0;            ///< least-squares slope of p(y) over the same particles [Pa/m]
   std::size_t in_layer = 0;
-  /// rho* / (n(x_i) rho0) of the fluid particles in the interface band |y - layer top| < dx,
-  /// every step: the kernel number density against n / dx^2 (docs/porous.md §6).
-  Real band_min = 1e30, band_max = 0;
-  std::size_t band_samples = 0;
+  BandDensity band;  ///< the interface band |y - layer top| < dx, every step
 };
 
 PorousTankResult run_porous_tank(const CaseSpec& spec, Real t_end) {
@@ -431,16 +419,10 @@ PorousTankResult run_porous_tank(const CaseSpec& spec, Real t_end) {
   PorousTankResult res;
   const auto& ps = sim.particles();
   const Real dx = spec.numerics.dx;
-  while (sim.time() < t_end - 1e-12) {
-    sim.step(t_end - sim.time());
-    if (sim.time() > 0.5 * t_end) res.max_speed = std::max(res.max_speed, sim.totals().max_speed);
-    for (std::size_t i = 0; i < ps.size(); ++i) {
-      if (ps.kind[i] != ParticleKind::fluid || std::abs(ps.r[i][1] - kLayer) >= dx) continue;
-      const Real ratio = ps.rho[i] / (ps.n[i] * kRho);
-      res.band_min = std::min(res.band_min, ratio), res.band_max = std::max(res.band_max, ratio);
-      ++res.band_samples;
-    }
-  }
+  test::run_until(sim, t_end, [&](const Simulation& s, const StepStats&) {
+    if (s.time() > 0.5 * t_end) res.max_speed = std::max(res.max_speed, s.totals().max_speed);
+    res.band.sample(ps, kLayer, dx, kRho);
+  });
   Real sy = 0, sp = 0, syy = 0, syp = 0;
   for (std::size_t i = 0; i < ps.size(); ++i) {
     if (ps.kind[i] != ParticleKind::fluid || ps.n[i] > 0.49 + 1e-9) continue;
@@ -463,7 +445,7 @@ PorousTankResult run_porous_tank(const CaseSpec& spec, Real t_end) {
              res.max_speed, res.max_speed / std::sqrt(kGrav * kTankH), res.p_mean_ratio,
              res.p_error_layer, res.in_layer, -res.dpdy / (kRho * kGrav));
   fmt::print("porous tank: interface band rho*/(n rho0) in [{:.4f}, {:.4f}] over {} samples\n",
-             res.band_min, res.band_max, res.band_samples);
+             res.band.min, res.band.max, res.band.samples);
   return res;
 }
 
@@ -471,9 +453,8 @@ PorousTankResult run_porous_tank(const CaseSpec& spec, Real t_end) {
 // StillWaterScheme of test_hydrostatic.cpp: the hydrostatic field is an exact discrete solution
 // there, so that the test sees the porous terms and not the symmetric gradient's known noise).
 TEST(PorousHydrostatic, LayerOnBedStaysAtRestWithWaterPressure) {
-  const CaseSpec spec = test::case_from_yaml(porous_tank_case(
-      "{dx: 0.005, dt_max: 2.0e-3, pressure_gradient: corrected, ppe: {operator: consistent}}",
-      "1.0e-6"));
+  const CaseSpec spec =
+      test::case_from_yaml(porous_tank_case(test::still_water_numerics("0.005"), "1.0e-6"));
   const PorousTankResult r = run_porous_tank(spec, 0.5);
   ASSERT_GT(r.in_layer, 30u);
   EXPECT_LT(r.max_speed, 0.01 * std::sqrt(kGrav * kTankH));
@@ -483,9 +464,9 @@ TEST(PorousHydrostatic, LayerOnBedStaysAtRestWithWaterPressure) {
   EXPECT_NEAR(r.p_mean_ratio, 1.0, 0.03) << "n rho0 g (H - y) would give 0.49";
   EXPECT_LT(r.p_error_layer, 0.03 * kRho * kGrav * kTankH);
   // The interface band keeps the number density n / dx^2 within 10 %: no clustering, no voids.
-  ASSERT_GT(r.band_samples, 1000u);
-  EXPECT_GT(r.band_min, 0.9) << "voids in the interface band";
-  EXPECT_LT(r.band_max, 1.1) << "clustering in the interface band";
+  ASSERT_GT(r.band.samples, 1000u);
+  EXPECT_GT(r.band.min, 0.9) << "voids in the interface band";
+  EXPECT_LT(r.band.max, 1.1) << "clustering in the interface band";
 }
 
 // Not tested here: the default scheme (symmetric gradient) in a viscous liquid (nu = 1e-2, stiff

@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "../test_support.hpp"
+#include "../test_support_sim.hpp"
 #include "porosph/app/simulation.hpp"
 
 namespace porosph {
@@ -30,7 +30,7 @@ time: {end: 1.0}
 )");
   Simulation sim(spec);
   const Real ke0 = sim.totals().kinetic_energy;
-  while (sim.time() < 1.0 - 1e-12) sim.step(1.0 - sim.time());
+  test::run_until(sim, 1.0);
   const Real rate = -std::log(sim.totals().kinetic_energy / ke0) / sim.time();
   const Real exact = 16.0 * kPi * kPi * 0.01;
   EXPECT_NEAR(rate, exact, 0.05 * exact);

@@ -8,6 +8,8 @@
 
 #include "porosph/app/geometry.hpp"
 #include "porosph/core/error.hpp"
+#include "porosph/core/log.hpp"
+#include "porosph/physics/packing.hpp"
 
 namespace porosph {
 
@@ -83,16 +85,34 @@ std::vector<Vec2> fluid_positions(const CaseSpec& spec, const FluidRegionSpec& f
     if (box.hi[0] <= box.lo[0] || box.hi[1] <= box.lo[1]) continue;
     const Real s = dx / std::sqrt(z.porosity);
     std::array<long, 2> cells{};
-    std::array<Real, 2> step{};
+    std::array<Real, 2> step{}, first{};
     for (int k = 0; k < 2; ++k) {
+      const auto ku = static_cast<std::size_t>(k);
       const Real len = box.hi[k] - box.lo[k];
-      cells[static_cast<std::size_t>(k)] = std::max(1L, std::lround(len / s));
-      step[static_cast<std::size_t>(k)] = len / static_cast<Real>(cells[static_cast<std::size_t>(k)]);
+      cells[ku] = std::max(1L, std::lround(len / s));
+      // A side of the box is a zone face (an interface) where the zone ends inside the region,
+      // else a side of the region (a wall, a periodic boundary, the surface).
+      const Real tol = 1e-9 * dx;
+      const bool face_lo = zb.lo[k] > fb.lo[k] + tol, face_hi = zb.hi[k] < fb.hi[k] - tol;
+      if (!face_lo && !face_hi) {
+        // Fitted: whole cells fill the box (a periodic zone tiles its period).
+        step[ku] = len / static_cast<Real>(cells[ku]);
+        first[ku] = box.lo[k] + 0.5 * step[ku];
+      } else {
+        // The exact spacing dx / sqrt(n), so that the number density inside is n / dx^2; the
+        // rows start s/2 from a region side, or are centred between two faces. The remainder
+        // (under s/2 per face) lies at the faces, where the packing relaxes the particles.
+        step[ku] = s;
+        const Real span = static_cast<Real>(cells[ku]) * s;
+        first[ku] = (face_lo && face_hi) ? box.lo[k] + 0.5 * (len - span) + 0.5 * s
+                    : face_hi            ? box.lo[k] + 0.5 * s
+                                         : box.hi[k] - span + 0.5 * s;
+      }
     }
     for (long j = 0; j < cells[1]; ++j) {
       for (long i = 0; i < cells[0]; ++i) {
-        const Vec2 x{{box.lo[0] + (static_cast<Real>(i) + 0.5) * step[0],
-                      box.lo[1] + (static_cast<Real>(j) + 0.5) * step[1]}};
+        const Vec2 x{{first[0] + static_cast<Real>(i) * step[0],
+                      first[1] + static_cast<Real>(j) * step[1]}};
         if (!shape_contains(fs.shape, x) || !shape_contains(z.shape, x)) continue;
         // A point in the overlap of two zones belongs to the first zone that holds it.
         bool earlier = false;
@@ -129,6 +149,39 @@ void check_overlaps(const CaseSpec& spec, const ParticleStore& ps,
           origin[i], origin[ju], ps.r[i][0], ps.r[i][1], ps.r[ju][0], ps.r[ju][1]));
     }
   }
+}
+
+/// Relaxes the fluid particles near the porous interfaces (physics/packing.hpp, docs/porous.md
+/// §4.1) and re-evaluates the initial velocity of each moved particle at its new position.
+void pack_interfaces(const CaseSpec& spec, ParticleStore& ps, const std::vector<int>& region) {
+  const PackingSpec& pk = spec.numerics.packing;
+  if (!pk.enabled || spec.porous.empty()) return;
+  PackingParams pp;
+  pp.rho0 = spec.physics.density;
+  pp.dx = spec.numerics.dx;
+  pp.tolerance = pk.tolerance;
+  pp.max_iterations = pk.max_iterations;
+  for (const auto& z : spec.porous) pp.zones.push_back(zone_parameters(z));
+  pp.field = porosity_field_of(spec);
+  pp.per = Periodicity{spec.domain.lo, spec.domain.hi, spec.domain.periodic};
+  const Real h = spec.numerics.h_over_dx * spec.numerics.dx;
+  const Kernel kernel = spec.numerics.kernel == KernelKind::wendland_c2 ? Kernel{WendlandC2(h)}
+                                                                         : Kernel{CubicSpline(h)};
+  const std::vector<VecD> r_before = ps.r;
+  const PackingReport rep = pack_interface_particles(kernel, ps, pp);
+  if (rep.band == 0) return;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (region[i] < 0 || (ps.r[i][0] == r_before[i][0] && ps.r[i][1] == r_before[i][1])) continue;
+    ps.u[i] = initial_velocity(spec.fluid[static_cast<std::size_t>(region[i])].initial_velocity,
+                               ps.r[i]);
+  }
+  log_info("interface packing: {} particles in the band, max |rho*/(n rho0) - 1| {:.4f} -> {:.4f} "
+           "(rms {:.4f} -> {:.4f}) in {} iterations, largest move {:.3f} dx{}",
+           rep.band, rep.error_before, rep.error_after, rep.rms_before, rep.rms_after,
+           rep.iterations, rep.max_displacement / spec.numerics.dx,
+           rep.converged ? ""
+                         : fmt::format("; warning: not within numerics.packing.tolerance {}",
+                                       pk.tolerance));
 }
 
 }  // namespace
@@ -187,6 +240,7 @@ ParticleStore particles_from_case(const CaseSpec& spec) {
   const Real mass = spec.physics.density * dx * dx;
   ParticleStore ps;
   std::vector<std::string> origin;
+  std::vector<int> region;  // fluid region index of each particle, -1 for walls
   std::int64_t next_id = 0;
   Periodicity per{spec.domain.lo, spec.domain.hi, spec.domain.periodic};
 
@@ -198,6 +252,7 @@ ParticleStore particles_from_case(const CaseSpec& spec) {
                                    where(spec, ref), x[0], x[1]));
     ps.push_back(x, u, mass, k, next_id++);
     origin.push_back(from);
+    region.push_back(-1);
   };
 
   for (std::size_t w = 0; w < spec.walls.size(); ++w) {
@@ -217,9 +272,11 @@ ParticleStore particles_from_case(const CaseSpec& spec) {
     if (pts.empty())
       throw InputError(fmt::format("{}: region holds no fluid particle at dx = {:.6g}",
                                    where(spec, fs.where), dx));
-    for (const auto& x : pts)
+    for (const auto& x : pts) {
       add(x, initial_velocity(fs.initial_velocity, x), ParticleKind::fluid, fs.where.path,
           fs.where);
+      region.back() = static_cast<int>(f);
+    }
   }
   if (!spec.porous.empty()) {
     std::vector<PorousZone> zones;
@@ -242,6 +299,7 @@ ParticleStore particles_from_case(const CaseSpec& spec) {
   if (ps.count(ParticleKind::fluid) == 0)
     throw InputError(fmt::format("{}: the case has no fluid particles", spec.source_file));
   check_overlaps(spec, ps, origin, dx);
+  pack_interfaces(spec, ps, region);
   return ps;
 }
 

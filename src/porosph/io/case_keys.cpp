@@ -93,6 +93,19 @@ std::vector<CaseKeyDoc> numerics_keys() {
       {"numerics.shifting.enabled", "bool", "-", "false", "Whether particles are shifted.", ""},
       {"numerics.shifting.coefficient", "real", "-", "2",
        "A in the shifting diffusivity D = A h |u|_max dt (ignored when disabled).", ">= 0"},
+      {"numerics.packing", "map", "-", "-",
+       "Relaxation of the fluid particles near a porous interface before t = 0, until rho* "
+       "follows n(x) rho0 (docs/porous.md section 4.1).",
+       ""},
+      {"numerics.packing.enabled", "bool", "-", "true",
+       "Whether the interface band is relaxed; it is left as placed when already within "
+       "tolerance, and in a case without a porous zone.",
+       ""},
+      {"numerics.packing.tolerance", "real", "-", "0.03",
+       "Stop when every band particle has |rho* / (n rho0) - 1| at most this.", "(0, 0.5]"},
+      {"numerics.packing.max_iterations", "integer", "-", "2000",
+       "Descent steps at most; the run starts (with a warning) from the best state reached.",
+       "[1, 100000]"},
   };
 }
 

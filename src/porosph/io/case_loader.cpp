@@ -518,6 +518,14 @@ ShiftingSpec read_shifting(const MapReader& m) {
   return s;
 }
 
+PackingSpec read_packing(const MapReader& m) {
+  PackingSpec s;
+  s.enabled = m.get("enabled", s.enabled);
+  s.tolerance = m.get("tolerance", s.tolerance);
+  s.max_iterations = m.get("max_iterations", s.max_iterations);
+  return s;
+}
+
 DampingSpec read_damping(const MapReader& m) {
   DampingSpec d;
   d.duration = m.get("duration", d.duration);
@@ -548,6 +556,7 @@ NumericsSpec read_numerics(const MapReader& m) {
   n.ppe = read_ppe(m.map("ppe"));
   n.shifting = read_shifting(m.map("shifting"));
   n.damping = read_damping(m.map("damping"));
+  n.packing = read_packing(m.map("packing"));
   return n;
 }
 
@@ -1072,14 +1081,16 @@ std::string numerics_yaml(const NumericsSpec& n) {
       "  ppe:\n    operator: {}\n    source: {}\n    mixed_weight: {}\n    solver: {}\n    tolerance: {}\n"
       "    max_iterations: {}\n"
       "  shifting:\n    enabled: {}\n    coefficient: {}\n"
-      "  damping:\n    duration: {}\n    timescale: {}\n",
+      "  damping:\n    duration: {}\n    timescale: {}\n"
+      "  packing:\n    enabled: {}\n    tolerance: {}\n    max_iterations: {}\n",
       num(n.dx), num(n.h_over_dx), name_of(kernel_choices(), n.kernel), num(n.cfl), num(n.dt_max),
       num(n.dt_min), num(n.free_surface_threshold), n.wall_layers,
       name_of(gradient_choices(), n.pressure_gradient), name_of(operator_choices(), n.ppe.op),
       name_of(source_choices(), n.ppe.source),
       num(n.ppe.mixed_weight), name_of(solver_choices(), n.ppe.solver), num(n.ppe.tolerance),
       n.ppe.max_iterations, bool_text(n.shifting.enabled), num(n.shifting.coefficient),
-      num(n.damping.duration), num(n.damping.timescale));
+      num(n.damping.duration), num(n.damping.timescale), bool_text(n.packing.enabled),
+      num(n.packing.tolerance), n.packing.max_iterations);
 }
 
 std::string tail_yaml(const CaseSpec& s) {

@@ -130,6 +130,14 @@ struct DampingSpec {
   Real timescale = 0.02;  ///< u relaxes to 0 as exp(-t / timescale) while active [s]
 };
 
+/// numerics.packing: the relaxation of the particles near a porous interface before t = 0
+/// (physics/packing.hpp, docs/porous.md §4.1).
+struct PackingSpec {
+  bool enabled = true;
+  Real tolerance = 0.03;     ///< stop when every band particle has |rho* / (n rho0) - 1| <= this
+  int max_iterations = 2000; ///< descent steps at most
+};
+
 /// numerics
 struct NumericsSpec {
   Real dx = 0.0;                    ///< initial particle spacing [m] (required)
@@ -144,6 +152,7 @@ struct NumericsSpec {
   PpeSpec ppe;
   ShiftingSpec shifting;
   DampingSpec damping;
+  PackingSpec packing;
 };
 
 /// output.grid: a regular grid of nodes min + (i, j) * spacing, i < nx, j < ny, onto which the

@@ -25,8 +25,8 @@
 //             - psi'(e_k) (1 + e_k) grad n(x_k) / n_k + (core term)   (psi'(e_j) = 0 off Q):
 //
 // the symmetric "pressure" form with the density error as the pressure (repulsive where too
-// dense, attractive where too sparse; the background-pressure relaxation of SPHinXsys, Zhu,
-// Zhang & Adams 2021, has the same form with a constant pressure and a uniform target), a term
+// dense, attractive where too sparse; the background-pressure relaxation of SPHinXsys, Zhu et
+// al. 2021, has the same form with a constant pressure and a uniform target), a term
 // that follows the moving reference n(x_k), and the short-range core: with h = 2 dx the kernel
 // is flat over the first half spacing and the density term alone lets particles pair up (it
 // did: 0.40 dx apart without the core). Walls and particles outside M do not move. A band

@@ -206,6 +206,7 @@ SolverParams solver_params_from_case(const CaseSpec& spec) {
   p.ppe_source = nm.ppe.source;
   p.ppe_mixed_weight = nm.ppe.mixed_weight;
   p.ppe_solver = nm.ppe.solver;
+  p.ppe_reference = nm.ppe.reference;
   p.ppe_tolerance = nm.ppe.tolerance;
   p.ppe_max_iterations = nm.ppe.max_iterations;
   p.damping_duration = nm.damping.duration;

@@ -23,5 +23,9 @@ enum class PpeSolverKind { cg_jacobi, bicgstab_jacobi, amg_pcg };
 /// the corrector's own gradient (walls solve the PPE), or the consistent operator D G built from
 /// the corrector's renormalised gradient and the divergence (solver/consistent_projection.hpp).
 enum class PpeOperatorKind { shao_lo, consistent };
+/// What the consistent projection makes divergence-free: the velocity itself (none), or its
+/// deviation from a known solenoidal reference flow built from the damping zone's inflow profile
+/// (inflow): D (u - u_ref) = 0 instead of D u = 0 (solver/reference_flow.hpp).
+enum class PpeReferenceKind { none, inflow };
 
 }  // namespace porosph

@@ -79,6 +79,12 @@ std::vector<CaseKeyDoc> numerics_keys() {
        "Linear solver and preconditioner: hypre BoomerAMG as the preconditioner of PCG (GMRES "
        "for a non-symmetric system), or Eigen CG or BiCGSTAB with Jacobi (docs/performance.md).",
        "cg_jacobi, bicgstab_jacobi, amg_pcg"},
+      {"numerics.ppe.reference", "choice", "-", "none",
+       "What the consistent projection makes divergence-free: the velocity (none), or its "
+       "deviation from the solenoidal reference flow of flow.damping_zone's inflow profile, "
+       "turned to zero around porous zones through its stream function (inflow; needs "
+       "operator: consistent and a damping zone; docs/flumes.md).",
+       "none, inflow"},
       {"numerics.ppe.tolerance", "real", "-", "1e-05",
        "Relative residual |b - Ax| / |b| at which the solve stops.", "(0, 1)"},
       {"numerics.ppe.max_iterations", "integer", "-", "5000",

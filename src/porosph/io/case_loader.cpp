@@ -342,6 +342,9 @@ constexpr Choices<TurbulenceKind, 2> turbulence_choices() {
 constexpr Choices<PpeOperatorKind, 2> operator_choices() {
   return {{{"shao_lo", PpeOperatorKind::shao_lo}, {"consistent", PpeOperatorKind::consistent}}};
 }
+constexpr Choices<PpeReferenceKind, 2> reference_choices() {
+  return {{{"none", PpeReferenceKind::none}, {"inflow", PpeReferenceKind::inflow}}};
+}
 constexpr Choices<PressureGradientKind, 3> gradient_choices() {
   return {{{"symmetric", PressureGradientKind::symmetric},
            {"difference", PressureGradientKind::difference},
@@ -506,8 +509,10 @@ PpeSpec read_ppe(const MapReader& m) {
   p.mixed_weight = m.get("mixed_weight", p.mixed_weight);
   p.solver = read_choice(m, "solver", solver_choices(), p.solver);
   p.op = read_choice(m, "operator", operator_choices(), p.op);
+  p.reference = read_choice(m, "reference", reference_choices(), p.reference);
   p.tolerance = m.get("tolerance", p.tolerance);
   p.max_iterations = m.get("max_iterations", p.max_iterations);
+  p.where = SourceRef{m.path(), m.line()};
   return p;
 }
 
@@ -935,8 +940,22 @@ void check_damping_zone(const Ctx& ctx, const CaseSpec& s) {
             fmt::format("{} lies outside the domain (y from {} to {})", z.bed, d.lo[1], d.hi[1]));
 }
 
+/// numerics.ppe.reference: inflow builds its reference flow from the damping zone's profile and
+/// acts on the consistent projection only.
+void check_ppe_reference(const Ctx& ctx, const CaseSpec& s) {
+  const PpeSpec& p = s.numerics.ppe;
+  if (p.reference != PpeReferenceKind::inflow) return;
+  if (!s.flow.damping_zone)
+    fail_at(ctx, p.where.line, p.where.path + ".reference",
+            "inflow needs flow.damping_zone: the reference flow is its inflow profile");
+  if (p.op != PpeOperatorKind::consistent)
+    fail_at(ctx, p.where.line, p.where.path + ".reference",
+            "inflow needs numerics.ppe.operator: consistent");
+}
+
 void check_case(const Ctx& ctx, const CaseSpec& s) {
   check_damping_zone(ctx, s);
+  check_ppe_reference(ctx, s);
   for (const auto& f : s.fluid) check_inside_domain(ctx, s.domain, f.shape, f.where);
   for (const auto& w : s.walls) {
     if (w.kind == WallKind::tank) {
@@ -1078,7 +1097,7 @@ std::string numerics_yaml(const NumericsSpec& n) {
   return fmt::format(
       "numerics:\n  dx: {}\n  h_over_dx: {}\n  kernel: {}\n  cfl: {}\n  dt_max: {}\n"
       "  dt_min: {}\n  free_surface_threshold: {}\n  wall_layers: {}\n  pressure_gradient: {}\n"
-      "  ppe:\n    operator: {}\n    source: {}\n    mixed_weight: {}\n    solver: {}\n    tolerance: {}\n"
+      "  ppe:\n    operator: {}\n    source: {}\n    mixed_weight: {}\n    solver: {}\n    reference: {}\n    tolerance: {}\n"
       "    max_iterations: {}\n"
       "  shifting:\n    enabled: {}\n    coefficient: {}\n"
       "  damping:\n    duration: {}\n    timescale: {}\n"
@@ -1087,7 +1106,8 @@ std::string numerics_yaml(const NumericsSpec& n) {
       num(n.dt_min), num(n.free_surface_threshold), n.wall_layers,
       name_of(gradient_choices(), n.pressure_gradient), name_of(operator_choices(), n.ppe.op),
       name_of(source_choices(), n.ppe.source),
-      num(n.ppe.mixed_weight), name_of(solver_choices(), n.ppe.solver), num(n.ppe.tolerance),
+      num(n.ppe.mixed_weight), name_of(solver_choices(), n.ppe.solver),
+      name_of(reference_choices(), n.ppe.reference), num(n.ppe.tolerance),
       n.ppe.max_iterations, bool_text(n.shifting.enabled), num(n.shifting.coefficient),
       num(n.damping.duration), num(n.damping.timescale), bool_text(n.packing.enabled),
       num(n.packing.tolerance), n.packing.max_iterations);

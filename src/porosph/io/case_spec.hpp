@@ -113,8 +113,10 @@ struct PpeSpec {
   PpeSourceKind source = PpeSourceKind::divergence;
   Real mixed_weight = 0.5;   ///< mixed: weight of the density-invariant part in [0, 1]
   PpeSolverKind solver = PpeSolverKind::cg_jacobi;
+  PpeReferenceKind reference = PpeReferenceKind::none;  ///< numerics.ppe.reference
   Real tolerance = 1.0e-5;   ///< relative residual |b - Ax| / |b|
   int max_iterations = 5000;
+  SourceRef where;  ///< the numerics.ppe map (for the checks against other sections)
 };
 
 /// numerics.shifting (Lind et al. 2012 Fickian shifting)

@@ -26,6 +26,21 @@ Real target_velocity(const DampingZoneParams& z, Real y) {
   return std::max(0.0, z.velocity * std::log(zz / z0) / (std::log(z.depth / z0) - 1.0));
 }
 
+Real target_stream_function(const DampingZoneParams& z, Real y) {
+  const Real h = y - z.bed;
+  if (h <= 0) return 0.0;
+  if (z.profile == InflowProfileKind::uniform) return z.velocity * h;
+  const Real zz = std::min(h, z.depth);
+  const Real above = target_velocity(z, z.bed + z.depth) * (h - zz);  // u_t constant above D
+  if (z.profile == InflowProfileKind::power_law)
+    return z.velocity * z.depth * std::pow(zz / z.depth, 1.0 + z.exponent) + above;
+  // Log law: int_z0^z ln(s / z0) ds = z ln(z / z0) - z + z0 (u_t = 0 below z0).
+  const Real z0 = z.roughness / 30.0;
+  if (zz <= z0) return above;
+  const Real c = z.velocity / (std::log(z.depth / z0) - 1.0);
+  return c * (zz * std::log(zz / z0) - zz + z0) + above;
+}
+
 VecD relaxed_velocity(const DampingZoneParams& z, const VecD& x, const VecD& u, Real dt) {
   if (!z.enabled) return u;
   const Real s = damping_ramp(z, x[0]);

@@ -42,6 +42,10 @@ struct DampingZoneParams {
 /// Its mean over 0 <= z <= D is U0 for every profile.
 [[nodiscard]] Real target_velocity(const DampingZoneParams& z, Real y);
 
+/// Psi_t(y) = integral of u_t from the bed to y: the stream function of the target profile
+/// (closed forms; 0 at and below the bed), so that u_t = dPsi_t/dy.
+[[nodiscard]] Real target_stream_function(const DampingZoneParams& z, Real y);
+
 /// The velocity u of a fluid particle at x relaxed over a step dt (unchanged outside the zone).
 [[nodiscard]] VecD relaxed_velocity(const DampingZoneParams& z, const VecD& x, const VecD& u,
                                     Real dt);

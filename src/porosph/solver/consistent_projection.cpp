@@ -414,7 +414,8 @@ void assemble_consistent(const ConsistentInput& in, ConsistentSystem& sys) {
 }
 
 Eigen::VectorXd consistent_rhs(const ConsistentSystem& sys, const ParticleStore& ps, Real dt,
-                               Real div_weight, const std::vector<Real>& extra_source) {
+                               Real div_weight, const std::vector<Real>& extra_source,
+                               const std::vector<VecD>* u_ref) {
   const std::size_t nf = sys.slot_of_fluid.size();
   // D S c = D (s o c): S is diagonal (exactly 1 in clear water). D v = G^T (V v).
   Eigen::VectorXd v(static_cast<Eigen::Index>(2 * nf));
@@ -422,7 +423,10 @@ Eigen::VectorXd consistent_rhs(const ConsistentSystem& sys, const ParticleStore&
     const auto fi = static_cast<Eigen::Index>(f);
     for (Eigen::Index d = 0; d < 2; ++d) {
       const Eigen::Index r = 2 * fi + d;
-      v[r] = ((div_weight / dt) * ps.u[sys.slot_of_fluid[f]][static_cast<std::size_t>(d)] -
+      const std::size_t i = sys.slot_of_fluid[f];
+      const auto dd = static_cast<std::size_t>(d);
+      const Real u = u_ref != nullptr ? ps.u[i][dd] - (*u_ref)[i][dd] : ps.u[i][dd];
+      v[r] = ((div_weight / dt) * u -
               sys.s[r] * sys.c[r]) *
              sys.vol[fi];
     }

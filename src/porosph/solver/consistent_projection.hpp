@@ -73,10 +73,12 @@ struct ConsistentInput {
 /// Builds G, c, V and A = D S G (D = G^T V) at the current positions.
 void assemble_consistent(const ConsistentInput& in, ConsistentSystem& sys);
 
-/// Right-hand side of D S G p = div_weight D u* / dt - D S c + b, with u* = ps.u and b_i
-/// (extra_source, per slot) on the unknowns.
+/// Right-hand side of D S G p = div_weight D (u* - u_ref) / dt - D S c + b, with u* = ps.u,
+/// u_ref per slot (nullptr: 0; solver/reference_flow.hpp) and b_i (extra_source, per slot) on
+/// the unknowns.
 Eigen::VectorXd consistent_rhs(const ConsistentSystem& sys, const ParticleStore& ps, Real dt,
-                               Real div_weight, const std::vector<Real>& extra_source);
+                               Real div_weight, const std::vector<Real>& extra_source,
+                               const std::vector<VecD>* u_ref = nullptr);
 
 /// Pressure gradient / rho0 on every fluid particle (fluid order, 2 per particle) for the
 /// interior pressures x (without the drag factor S).

@@ -13,6 +13,7 @@
 #include "porosph/physics/shifting.hpp"
 #include "porosph/physics/turbulence.hpp"
 #include "porosph/physics/viscosity.hpp"
+#include "porosph/solver/reference_flow.hpp"
 #include "porosph/solver/time_step.hpp"
 
 namespace porosph {
@@ -82,6 +83,9 @@ Real ppe_source_term(const K& k, const PairContext& ctx, const ParticleStore& ps
 /// particle has lost its neighbours without being flagged (only possible when
 /// numerics.free_surface_threshold < 0.2).
 constexpr Real kDensityBandLow = 0.2;
+/// Width of the reference flow's mask outside a porous zone's interface layer, in dx
+/// (solver/reference_flow.hpp).
+constexpr Real kReferenceMaskWidth = 4.0;
 constexpr Real kDensityBandHigh = 1.5;
 
 /// "quantity (x, y)" of the first non-finite persistent field of slot i, or "".
@@ -236,10 +240,13 @@ void ProjectionSolver::predictor(ParticleStore& ps, Real dt) {
   // Damping zone of a periodic flume (physics/damping_zone.hpp): the relaxation toward the
   // inflow profile is part of the predicted velocity, so the projection makes it
   // divergence-free. (A loop of its own: the loop above stays as it was without a zone.)
+  // The relaxation acts on u_n, not on u*: relaxing u* would also damp this step's gravity
+  // increment g dt inside the zone, a rotational forcing (s varies along x) that the projection
+  // cannot remove and that stirs the water at the zone's ends (docs/flumes.md).
   if (p_.damping_zone.enabled) {
     for_each_particle(ps.size(), [&](std::size_t i) {
       if (ps.kind[i] != ParticleKind::fluid) return;
-      ps.u[i] = relaxed_velocity(p_.damping_zone, ps.r0[i], ps.u[i], dt);
+      ps.u[i] += relaxed_velocity(p_.damping_zone, ps.r0[i], ps.u0[i], dt) - ps.u0[i];
       ps.r[i] = ps.r0[i] + dt * ps.u[i];
       p_.periodicity.wrap(ps.r[i]);
     });
@@ -383,7 +390,27 @@ void ProjectionSolver::consistent_projection(ParticleStore& ps, Real dt, StepSta
     });
   }
   ScopedPhase timer(timers_, Phase::ppe_solve);
-  Eigen::VectorXd rhs = consistent_rhs(csys_, ps, dt, div_weight, source_);
+  const bool with_reference = p_.ppe_reference == PpeReferenceKind::inflow && p_.damping_zone.enabled;
+  if (with_reference) {
+    const ReferenceFlow f{p_.damping_zone, p_.porous_zones, p_.porosity_field,
+                          kReferenceMaskWidth * p_.dx};
+    // The reference follows the current as it spins up: the profile scaled by the ratio of the
+    // fluid's mean U at the start of the step to the profile's mean over the same particles.
+    Real mu = 0, mt = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      if (ps.kind[i] != ParticleKind::fluid) continue;
+      mu += ps.m[i] * ps.u0[i][0];
+      mt += ps.m[i] * target_velocity(p_.damping_zone, ps.r0[i][1]);
+    }
+    const Real scale = mt > 0 ? std::max(0.0, mu / mt) : 0.0;
+    u_ref_.assign(ps.size(), VecD{});
+    for_each_particle(ps.size(), [&](std::size_t i) {
+      if (ps.kind[i] == ParticleKind::fluid)
+        u_ref_[i] = scale * reference_velocity(f, ps.r[i], ps.n[i]);
+    });
+  }
+  Eigen::VectorXd rhs =
+      consistent_rhs(csys_, ps, dt, div_weight, source_, with_reference ? &u_ref_ : nullptr);
   const auto nu = static_cast<Eigen::Index>(csys_.slot_of_unknown.size());
   ppe_x_.resize(nu);
   Eigen::VectorXd volume(nu);

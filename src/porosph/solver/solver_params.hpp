@@ -30,6 +30,7 @@ struct SolverParams {
   PpeSourceKind ppe_source = PpeSourceKind::density;
   Real ppe_mixed_weight = 0.5;
   PpeSolverKind ppe_solver = PpeSolverKind::cg_jacobi;
+  PpeReferenceKind ppe_reference = PpeReferenceKind::none;
   Real ppe_tolerance = 1.0e-6;
   int ppe_max_iterations = 2000;
   Real damping_duration = 0.0;   ///< initial velocity damping acts while t < this [s]

@@ -5,7 +5,11 @@
 
 #include <cmath>
 
+#include <Eigen/IterativeLinearSolvers>
+#include <omp.h>
+
 #include "porosph/solver/consistent_projection.hpp"
+#include "porosph/solver/parallel_cg.hpp"
 #include "porosph/solver/ppe.hpp"
 
 namespace porosph {
@@ -179,6 +183,68 @@ TEST(PpeAmg, SameSolutionAsEigenCgOnShaoLoAndConsistentSystems) {
   ASSERT_GT(csys.A.rows(), 0);
   const Eigen::VectorXd rhs = consistent_rhs(csys, L.ps, 1e-3, 1.0, std::vector<Real>(L.ps.size(), 0.0));
   expect_same_solution(csys.A, rhs);
+}
+
+/// The parallel CG (parallel_cg.hpp) against Eigen's ConjugateGradient + Jacobi on a 5-point
+/// Laplacian with a varying coefficient and a Dirichlet ring, large enough (200 x 200 unknowns)
+/// to run in parallel: the same iteration count within one, a solution within the tolerance,
+/// and bit-identical results on 1 and 2 threads and run to run.
+TEST(ParallelCg, MatchesEigenCgAndIsIndependentOfTheThreadCount) {
+  const int m = 200;
+  const auto n = static_cast<Eigen::Index>(m) * m;
+  std::vector<Eigen::Triplet<double>> t;
+  auto id = [&](int i, int j) { return static_cast<Eigen::Index>(j) * m + i; };
+  Eigen::VectorXd b(n);
+  for (int j = 0; j < m; ++j)
+    for (int i = 0; i < m; ++i) {
+      const double k = 1.0 + 0.5 * std::sin(0.1 * i) * std::cos(0.07 * j);
+      double diag = 0.1 * k;
+      const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
+      for (int e = 0; e < 4; ++e) {
+        diag += k;
+        const int ii = i + di[e], jj = j + dj[e];
+        if (ii >= 0 && jj >= 0 && ii < m && jj < m) t.emplace_back(id(i, j), id(ii, jj), -k);
+      }
+      t.emplace_back(id(i, j), id(i, j), diag);
+      b[id(i, j)] = std::cos(0.05 * i + 0.03 * j) + (i == j ? 1.0 : 0.0);
+    }
+  // Symmetrise (k differs between the two ends of an edge): A = (A + A^T) / 2.
+  Eigen::SparseMatrix<double, Eigen::RowMajor> A0(n, n);
+  A0.setFromTriplets(t.begin(), t.end());
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> At = A0.transpose();
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> A = 0.5 * (A0 + At);
+  const double tol = 1e-8;
+  const int max_it = 5000;
+
+  Eigen::ConjugateGradient<Eigen::SparseMatrix<double, Eigen::RowMajor>,
+                           Eigen::Lower | Eigen::Upper, Eigen::DiagonalPreconditioner<double>>
+      eigen_cg;
+  eigen_cg.setTolerance(tol);
+  eigen_cg.setMaxIterations(max_it);
+  eigen_cg.compute(A);
+  const Eigen::VectorXd x_eigen = eigen_cg.solve(b);
+  ASSERT_EQ(eigen_cg.info(), Eigen::Success);
+
+  const int threads_before = omp_get_max_threads();
+  std::vector<Eigen::VectorXd> xs;
+  std::vector<CgResult> rs;
+  for (const int threads : {1, 2, 2}) {
+    omp_set_num_threads(threads);
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
+    rs.push_back(cg_jacobi(A, b, x, tol, max_it));
+    xs.push_back(x);
+  }
+  omp_set_num_threads(threads_before);
+  for (std::size_t k = 0; k < rs.size(); ++k) {
+    EXPECT_TRUE(rs[k].converged);
+    EXPECT_LE(rs[k].residual, tol);
+    EXPECT_NEAR(rs[k].iterations, static_cast<int>(eigen_cg.iterations()), 1);
+    EXPECT_LE((b - A * xs[k]).norm(), 1.01 * tol * b.norm());
+    EXPECT_LE((xs[k] - x_eigen).norm(), 1e-5 * x_eigen.norm());
+    EXPECT_EQ(rs[k].iterations, rs[0].iterations);
+    EXPECT_EQ(rs[k].residual, rs[0].residual);  // bit-identical by construction, not a tolerance
+    EXPECT_TRUE(xs[k] == xs[0]);
+  }
 }
 
 /// The consistent operator is assembled row by row from the neighbour lists; the oracle is the

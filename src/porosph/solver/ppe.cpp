@@ -1,6 +1,7 @@
 #include "porosph/solver/ppe.hpp"
 
 #include "porosph/solver/hypre_amg.hpp"
+#include "porosph/solver/parallel_cg.hpp"
 
 #include <Eigen/IterativeLinearSolvers>
 #include <algorithm>
@@ -64,8 +65,9 @@ PpeResult PpeSolver::solve(const Eigen::SparseMatrix<double, Eigen::RowMajor>& A
     Eigen::BiCGSTAB<Mat, Eigen::DiagonalPreconditioner<double>> s;
     res = run_solver(s, A, rhs, x, tol_, max_it_);
   } else {
-    Eigen::ConjugateGradient<Mat, Eigen::Lower | Eigen::Upper, Eigen::DiagonalPreconditioner<double>> s;
-    res = run_solver(s, A, rhs, x, tol_, max_it_);
+    // Our own CG (Eigen's algorithm), parallel in every part of an iteration (parallel_cg.hpp).
+    const CgResult c = cg_jacobi(A, rhs, x, tol_, max_it_);
+    res = PpeResult{c.iterations, c.residual, c.converged};
   }
   if (singular) x.array() -= x.minCoeff();
   return res;

@@ -244,12 +244,15 @@ int main(int argc, char** argv) {
           add({p, op, solver, n, nthreads, steps, warm});
         }
   if (closed) add({Problem::channel_closed, "consistent", "cg_jacobi", 15000, nthreads, 5, 2});
-  // Thread scaling of the whole step at 240k: 1 thread against the runs above. The cheapest
-  // pair per operator (the consistent tank alone would take about 10 minutes on 1 thread).
+  // Thread scaling of the whole step at 240k: 1 thread against the runs above, both problems
+  // and both operators. (With cg_jacobi the porous channel's consistent system does not converge
+  // in 5000 iterations at 240k, before or after the parallel CG; docs/performance.md.)
   if (nthreads > 1) {
     for (const char* solver : {"cg_jacobi", "amg_pcg"}) {
+      add({Problem::tank, "consistent", solver, 240000, 1, 1, 1});
       add({Problem::channel, "consistent", solver, 240000, 1, 1, 1});
       add({Problem::tank, "shao_lo", solver, 240000, 1, 2, 1});
+      add({Problem::channel, "shao_lo", solver, 240000, 1, 2, 1});
     }
   }
 

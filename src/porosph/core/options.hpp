@@ -16,7 +16,8 @@ enum class PressureGradientKind { symmetric, difference, corrected };
 /// PPE source: density invariant (Shao & Lo 2003, the paper's eq. 16), velocity divergence
 /// (Cummins & Rudman 1999), or a weighted mix of both (after Khayyer et al. 2008).
 enum class PpeSourceKind { density, divergence, mixed };
-/// Linear solver of the PPE: Eigen's CG or BiCGSTAB with a Jacobi preconditioner, or hypre's
+/// Linear solver of the PPE: CG (solver/parallel_cg.hpp, Eigen's algorithm, parallel) or Eigen's
+/// BiCGSTAB with a Jacobi preconditioner, or hypre's
 /// BoomerAMG as the preconditioner of PCG (GMRES for a non-symmetric system).
 enum class PpeSolverKind { cg_jacobi, bicgstab_jacobi, amg_pcg };
 /// The pressure Poisson operator: the Laplacian of Shao & Lo (2003), the paper's eq. 6, with

@@ -4,8 +4,9 @@
 //
 // Assembled as A p = -b with A = -L, where L is the Shao & Lo Laplacian
 // (L p)_i = sum_j c_ij (p_i - p_j), c_ij <= 0 (operators/). With equal particle masses A is
-// symmetric positive (semi-)definite, an M-matrix, and is solved with preconditioned CG (or
-// BiCGSTAB) from Eigen, warm-started from the last pressure.
+// symmetric positive (semi-)definite, an M-matrix, and is solved with Jacobi-preconditioned CG
+// (our parallel one, parallel_cg.hpp), Eigen's BiCGSTAB or hypre's AMG, warm-started from the
+// last pressure.
 //
 // Unknowns: fluid particles not on the free surface, and wall particles with at least one fluid
 // neighbour. Walls without fluid neighbours are left out of the system (they influence no fluid

@@ -13,6 +13,8 @@
 //    layer (not n rho0 g (H - y)): slope and level within 3 %. Inviscid water (nu = 1e-6) with the
 //    consistent projection and the renormalised gradient, the clear-water tank's still-water
 //    scheme (test_hydrostatic.cpp), whose hydrostatic field is an exact discrete solution.
+//  - Still water around a porous block with vertical faces on the bed: at rest (max speed under
+//    1 % of sqrt(g H) over 0.2 s) and no particle inside the water flagged as free surface.
 //
 // Porosity 0.64 (lattice spacing dx / 0.8 = 1.25 dx inside the zone) tiles the periodic boxes
 // exactly; the tank uses the Liu et al. (1999) rock, n = 0.49, d50 = 15.9 mm (wu2020 closure).
@@ -467,6 +469,66 @@ TEST(PorousHydrostatic, LayerOnBedStaysAtRestWithWaterPressure) {
   ASSERT_GT(r.band.samples, 1000u);
   EXPECT_GT(r.band.min, 0.9) << "voids in the interface band";
   EXPECT_LT(r.band.max, 1.1) << "clustering in the interface band";
+}
+
+// ---------------------------------------------------------------------------------------------
+// Still water around a porous block with vertical faces (docs/flumes.md "Limits"): the paper's
+// block (0.15 m x 0.075 m, n = 0.349, d50 = 0.01 m) on the bed of a periodic tank, 0.22 m of
+// water, dx = 0.01 m, the consistent projection with the corrected gradient (exact in still
+// water without the block). The block's lattice (dx / sqrt(n) = 1.69 dx) and the clear one left
+// 2.6 dx between row centres at its top face; that clear row summed to rho* = 0.77 n rho0 and 11
+// of its particles took p = 0 inside the water: 0.14 m/s after one step. The interface packing
+// now moves the clear side within a kernel support of the layer (physics/packing.hpp) and the
+// porous free-surface test asks the volume sum as well (boundary/free_surface.hpp). Half the
+// documented tank's width (0.5 m), so that it runs in seconds, the block's faces on the same
+// lattice lines as there (x = 0.2, 0.35: cell faces of the dx lattice). Not covered: the same
+// block shifted by half a cell (x = 0.175, 0.325) is not at rest (0.03 m/s after one step,
+// 0.07 m/s at 0.05 s, with the packing converged; docs/flumes.md "Limits").
+
+TEST(PorousStillWater, BlockOnBedStaysAtRestWithNoInteriorSurface) {
+  constexpr Real H = 0.22, dx = 0.01;
+  const CaseSpec spec = test::case_from_yaml(R"(
+name: still_block
+domain: {min: [0, -0.03], max: [0.5, 0.4], periodic: [true, false]}
+physics: {gravity: [0, -9.81], density: 1000, viscosity: 1.0e-6}
+numerics:
+  dx: 0.01
+  cfl: 0.2
+  dt_max: 0.005
+  pressure_gradient: corrected
+  ppe: {operator: consistent, source: divergence, tolerance: 1.0e-8}
+fluid:
+  - box: {min: [0, 0], max: [0.5, 0.22]}
+walls:
+  - tank: {min: [0, 0], max: [0.5, 0.4], sides: [bottom]}
+porous:
+  - box: {min: [0.2, -0.03], max: [0.35, 0.075]}
+    porosity: 0.349
+    d50: 0.01
+time: {end: 1}
+)");
+  Simulation sim(spec);
+  const auto& ps = sim.particles();
+  Real max_speed = 0;
+  std::size_t interior_flags = 0, steps = 0;
+  Real worst_y = 0;
+  test::run_until(sim, 0.2, [&](const Simulation& s, const StepStats&) {
+    ++steps;
+    max_speed = std::max(max_speed, s.totals().max_speed);
+    // The surface band: the top rows, y > H - 3 dx. Anything flagged below it is inside the water.
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      if (ps.kind[i] != ParticleKind::fluid || !ps.surface[i] || ps.r[i][1] > H - 3 * dx) continue;
+      ++interior_flags;
+      worst_y = ps.r[i][1];
+    }
+  });
+  fmt::print("still block: {} steps to t = {:.3f} s, max speed {:.3e} m/s ({:.2e} sqrt(gH)), {} "
+             "interior surface flags (last at y = {:.4f})\n",
+             steps, sim.time(), max_speed, max_speed / std::sqrt(kGrav * H), interior_flags,
+             worst_y);
+  EXPECT_GE(sim.time(), 0.2 - 1e-12);
+  EXPECT_LT(max_speed, 0.01 * std::sqrt(kGrav * H));
+  EXPECT_EQ(interior_flags, 0u);
 }
 
 // Not tested here: the default scheme (symmetric gradient) in a viscous liquid (nu = 1e-2, stiff

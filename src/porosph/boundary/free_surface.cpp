@@ -1,8 +1,16 @@
 #include "porosph/boundary/free_surface.hpp"
 
-#include "porosph/operators/sph_operators.hpp"
-
 namespace porosph {
+
+namespace {
+
+std::size_t count_surface(const ParticleStore& ps) {
+  std::size_t count = 0;
+  for (const auto s : ps.surface) count += s;
+  return count;
+}
+
+}  // namespace
 
 std::size_t mark_free_surface(ParticleStore& ps, Real rho0, Real threshold) {
   for_each_particle(ps.size(), [&](std::size_t i) {
@@ -10,9 +18,25 @@ std::size_t mark_free_surface(ParticleStore& ps, Real rho0, Real threshold) {
                         ? 1
                         : 0;
   });
-  std::size_t count = 0;
-  for (const auto s : ps.surface) count += s;
-  return count;
+  return count_surface(ps);
+}
+
+std::size_t mark_free_surface_porous(const Kernel& kernel, const PairContext& ctx,
+                                     ParticleStore& ps, Real rho0, Real threshold) {
+  visit_kernel(kernel, [&](const auto& k) {
+    for_each_particle(ps.size(), [&](std::size_t i) {
+      if (ps.kind[i] != ParticleKind::fluid || ps.rho[i] >= threshold * ps.n[i] * rho0) {
+        ps.surface[i] = 0;
+        return;
+      }
+      Real c = ps.m[i] / (ps.n[i] * rho0) * k.W(0.0);
+      for_each_neighbor(ctx, i, [&](std::size_t j, const VecD&, Real r) {
+        c += ps.m[j] / (ps.n[j] * rho0) * k.W(r);
+      });
+      ps.surface[i] = c < threshold ? 1 : 0;
+    });
+  });
+  return count_surface(ps);
 }
 
 }  // namespace porosph

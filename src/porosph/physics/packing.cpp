@@ -91,6 +91,22 @@ struct Core {
   }
 };
 
+/// True where x lies on the clear side of a zone's interface layer, or in it, within one kernel
+/// support of the layer: -half_width < d < half_width + support (module comment). The zone's
+/// interior (d <= -half_width) is never added this way: its lattice tiles n_w already, and at
+/// h = 1.3 dx its spacing dx / sqrt(n_w) leaves a particle only about five neighbours, too few
+/// to absorb disorder (a band two rows deep into the block of docs/flumes.md "Limits", with the
+/// target sum_j m_j / (n_j rho0) W_ij = 1, left 0.07 m/s at 0.1 s in still water, renormalisation
+/// matrices with det < 0.25 at the block's top row).
+bool near_layer_clear_side(const PackingParams& p, const Vec2& x, Real support) {
+  for (const PorousZone& z : p.zones) {
+    if (z.porosity >= 1.0 || z.outline.vertices.empty()) continue;
+    const Real d = signed_distance(z.outline, x, p.field);
+    if (d > -p.field.half_width && d < p.field.half_width + support) return true;
+  }
+  return false;
+}
+
 /// The per-particle error term of E, psi(e) = e^2 / 2 + e^4 / (4 tol^2): quadratic within the
 /// tolerance, quartic beyond it, so that the few particles furthest out weigh most (a sum of
 /// squares alone lowers the rms and leaves the maximum in a flat tail); dpsi = psi'(e).
@@ -135,8 +151,9 @@ void evaluate(const K& k, const PairContext& ctx, const ParticleStore& ps, const
   s.rms = s.measured.empty() ? 0.0 : std::sqrt(sum2 / static_cast<Real>(s.measured.size()));
 }
 
-/// The band M (module comment): fluid particles that lie in an interface layer or have a
-/// neighbour (fluid or wall) there, none of whose fluid neighbours is on the free surface; and Q,
+/// The band M (module comment): fluid particles that lie in an interface layer, have a
+/// neighbour (fluid or wall) there, or lie on the clear side within a kernel support of it, none
+/// of whose fluid neighbours is on the free surface; and Q,
 /// M with the fluid particles (not near the surface) that have a neighbour in M, whose density
 /// the moves change. The free surface is found with the volume sum C_i = sum_j m_j / (n_j rho0)
 /// W_ij (about 1 inside the fluid whatever the porosity, on either lattice), not with rho*, which
@@ -158,7 +175,7 @@ void band_of(const K& k, const PairContext& ctx, const ParticleStore& ps, const 
   for_each_particle(np, [&](std::size_t i) {
     if (ps.kind[i] != ParticleKind::fluid) return;
     near_surface[i] = surface[i];
-    sees_layer[i] = layer[i];
+    sees_layer[i] = layer[i] || near_layer_clear_side(p, ps.r[i], ctx.support) ? 1 : 0;
     for_each_neighbor(ctx, i, [&](std::size_t j, const VecD&, Real) {
       if (layer[j]) sees_layer[i] = 1;
       if (surface[j]) near_surface[i] = 1;

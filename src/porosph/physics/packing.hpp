@@ -16,8 +16,14 @@
 //   e_i = rho*_i / (n(x_i) rho0) - 1 - e_i(0)    (i in Q \ M),
 //   psi(e) = e^2 / 2 + e^4 / (4 tol^2),   r0 = 0.8 dx,  kappa = 1,
 //
-// over the positions of the band M: the fluid particles whose kernel support reaches the
-// interface layer (|d| < dx), away from the free surface. Q adds the fixed fluid particles
+// over the positions of the band M, away from the free surface: the fluid particles in the
+// interface layer (|d| < dx) or with a neighbour there, and every particle on the clear side whose
+// kernel support reaches the layer (dx <= d < dx + support). Without the last, a clear row at
+// exactly d = dx (n = 1) with no particle inside the layer beside it was never moved: at the top
+// face of the block of docs/flumes.md "Limits" (n = 0.349) the two lattices stayed 2.6 dx apart
+// between row centres, that row summed to rho* = 0.77 n rho0 and took p = 0 inside the water
+// (0.15 m/s in still water). The zone's interior beyond the layer is not added (packing.cpp,
+// near_layer_clear_side). Q adds the fixed fluid particles
 // beside M, held to their own initial density. The exact gradient with respect to r_k (k in M)
 // is
 //

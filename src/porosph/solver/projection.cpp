@@ -275,7 +275,14 @@ void ProjectionSolver::density_and_surface(ParticleStore& ps, StepStats& st) {
                                                     : ps.n[i] * p_.rho0;
     });
   });
-  st.surface_particles = mark_free_surface(ps, p_.rho0, p_.free_surface_threshold);
+  // With porous zones a particle is on the surface only where both rho* and the kernel sum of
+  // reference volumes are short (boundary/free_surface.hpp): rho* alone is short inside the water
+  // beside a zone's face.
+  const bool porous = std::any_of(p_.porous_zones.begin(), p_.porous_zones.end(),
+                                  [](const PorousZone& z) { return z.porosity < 1.0; });
+  st.surface_particles =
+      porous ? mark_free_surface_porous(kernel_, ctx, ps, p_.rho0, p_.free_surface_threshold)
+             : mark_free_surface(ps, p_.rho0, p_.free_surface_threshold);
 }
 
 void ProjectionSolver::assemble_ppe(ParticleStore& ps, Real dt) {

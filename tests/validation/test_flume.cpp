@@ -21,8 +21,9 @@
 //
 // DISABLED (2026-12-13): the porous-block run does not pass yet and is kept out of `make test`
 // until the numerics hold a current through and behind a block: with the reference-flow
-// projection the coarse verification flume stops at 0.35-0.4 s in the wake, where the flow is
-// far from any reference; with the other schemes within 0.15-2 s (docs/flumes.md "Scheme").
+// projection it stops at 0.26 s above the block and the coarse verification flume at 0.78 s in
+// the wake, where the flow is far from any reference; with the other schemes within 0.15-2 s
+// (docs/flumes.md "Reference-flow projection", "Scheme").
 // Run it with: test_flume --gtest_also_run_disabled_tests --gtest_filter='flume.*'
 
 #include <fmt/format.h>

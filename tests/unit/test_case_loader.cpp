@@ -170,6 +170,7 @@ TEST(CaseLoader, DefaultsWhenKeysAreAbsent) {
   EXPECT_EQ(s.numerics.ppe.source, PpeSourceKind::divergence);
   EXPECT_EQ(s.numerics.ppe.solver, PpeSolverKind::cg_jacobi);
   EXPECT_DOUBLE_EQ(s.numerics.ppe.tolerance, 1.0e-5);
+  EXPECT_FALSE(s.numerics.ppe.hydrostatic_split);
   EXPECT_EQ(s.numerics.ppe.max_iterations, 5000);
   EXPECT_FALSE(s.numerics.shifting.enabled);
   EXPECT_EQ(s.output.directory, "output");
@@ -370,6 +371,13 @@ const BadCase kBadCases[] = {
     {"empty_file", "# only a comment\n", "case.yaml", "the case file is empty", 0},
     {"top_level_list", "- numerics\n- domain\n", "case.yaml", "top level must be a map", 1},
     {"top_level_scalar", "dambreak\n", "case.yaml", "top level must be a map", 1},
+    {"hydrostatic_split_with_shao_lo",
+     "numerics: {dx: 0.01, ppe: {operator: shao_lo, hydrostatic_split: true}}\n" MIN_DOMAIN
+         MIN_FLUID MIN_TIME,
+     "numerics.ppe.hydrostatic_split", "true needs numerics.ppe.operator: consistent", 1},
+    {"hydrostatic_split_not_bool",
+     "numerics: {dx: 0.01, ppe: {hydrostatic_split: maybe}}\n" MIN_DOMAIN MIN_FLUID MIN_TIME,
+     "numerics.ppe.hydrostatic_split", "", 1},
     {"unknown_top_key", MIN_CASE "nmae: x\n", "nmae", "unknown key; did you mean 'name'?", 5},
     {"unknown_output_key", MIN_CASE "output:\n  directory: out\n  intervl: 0.1\n", "output.intervl",
      "did you mean 'interval'?", 7},

@@ -23,7 +23,9 @@
 // until the numerics hold a current through and behind a block: with the reference-flow
 // projection it stops at 0.26 s above the block and the coarse verification flume at 0.78 s in
 // the wake, where the flow is far from any reference; with the other schemes within 0.15-2 s
-// (docs/flumes.md "Reference-flow projection", "Scheme").
+// (docs/flumes.md "Reference-flow projection", "Scheme"); with the hydrostatic split and the
+// symmetric gradient at 3.99 s, the free surface behind the block (docs/flumes.md "Hydrostatic
+// split").
 // Run it with: test_flume --gtest_also_run_disabled_tests --gtest_filter='flume.*'
 
 #include <fmt/format.h>

@@ -481,32 +481,36 @@ TEST(PorousHydrostatic, LayerOnBedStaysAtRestWithWaterPressure) {
 // now moves the clear side within a kernel support of the layer (physics/packing.hpp) and the
 // porous free-surface test asks the volume sum as well (boundary/free_surface.hpp). Half the
 // documented tank's width (0.5 m), so that it runs in seconds, the block's faces on the same
-// lattice lines as there (x = 0.2, 0.35: cell faces of the dx lattice). Not covered: the same
-// block shifted by half a cell (x = 0.175, 0.325) is not at rest (0.03 m/s after one step,
-// 0.07 m/s at 0.05 s, with the packing converged; docs/flumes.md "Limits").
+// lattice lines as there (x = 0.2, 0.35: cell faces of the dx lattice). The same block shifted by
+// half a cell: the next test.
+
+/// The still tank of docs/flumes.md "Limits" at half its width: 0.22 m of water on a bed of 3
+/// wall layers, the paper's block (n = 0.349, d50 = 0.01 m) from x0 to x1 on the bed, dx = 0.01 m;
+/// `numerics` adds to the numerics map (YAML flow text).
+std::string still_block_case(Real x0, Real x1, const std::string& numerics) {
+  return fmt::format(R"(
+name: still_block
+domain: {{min: [0, -0.03], max: [0.5, 0.4], periodic: [true, false]}}
+physics: {{gravity: [0, -9.81], density: 1000, viscosity: 1.0e-6}}
+numerics: {{dx: 0.01, cfl: 0.2, dt_max: 0.005, {}}}
+fluid:
+  - box: {{min: [0, 0], max: [0.5, 0.22]}}
+walls:
+  - tank: {{min: [0, 0], max: [0.5, 0.4], sides: [bottom]}}
+porous:
+  - box: {{min: [{}, -0.03], max: [{}, 0.075]}}
+    porosity: 0.349
+    d50: 0.01
+time: {{end: 1}}
+)",
+                     numerics, x0, x1);
+}
 
 TEST(PorousStillWater, BlockOnBedStaysAtRestWithNoInteriorSurface) {
   constexpr Real H = 0.22, dx = 0.01;
-  const CaseSpec spec = test::case_from_yaml(R"(
-name: still_block
-domain: {min: [0, -0.03], max: [0.5, 0.4], periodic: [true, false]}
-physics: {gravity: [0, -9.81], density: 1000, viscosity: 1.0e-6}
-numerics:
-  dx: 0.01
-  cfl: 0.2
-  dt_max: 0.005
-  pressure_gradient: corrected
-  ppe: {operator: consistent, source: divergence, tolerance: 1.0e-8}
-fluid:
-  - box: {min: [0, 0], max: [0.5, 0.22]}
-walls:
-  - tank: {min: [0, 0], max: [0.5, 0.4], sides: [bottom]}
-porous:
-  - box: {min: [0.2, -0.03], max: [0.35, 0.075]}
-    porosity: 0.349
-    d50: 0.01
-time: {end: 1}
-)");
+  const CaseSpec spec = test::case_from_yaml(still_block_case(
+      0.2, 0.35, "pressure_gradient: corrected, ppe: {operator: consistent, source: divergence, "
+                 "tolerance: 1.0e-8}"));
   Simulation sim(spec);
   const auto& ps = sim.particles();
   Real max_speed = 0;
@@ -529,6 +533,41 @@ time: {end: 1}
   EXPECT_GE(sim.time(), 0.2 - 1e-12);
   EXPECT_LT(max_speed, 0.01 * std::sqrt(kGrav * H));
   EXPECT_EQ(interior_flags, 0u);
+}
+
+// The same tank with the block shifted by half a cell (faces at x = 0.175, 0.325, on lattice
+// points of the clear water), which the corrected gradient does not keep at rest (0.03 m/s after
+// one step, 0.07 m/s at 0.05 s; docs/flumes.md "Limits"), under the default symmetric gradient
+// with the hydrostatic split (docs/decisions/0007-hydrostatic-split.md): gravity and the
+// hydrostatic pressure cancel exactly, also across the block's interface layer, so nothing is
+// left for the discrete operators to get wrong. The written pressure is the full pressure,
+// rho0 g (level - y) inside the block too (not n rho0 g), level the top row at t = 0.
+TEST(PorousStillWater, ShiftedBlockStaysAtRestWithTheHydrostaticSplit) {
+  const CaseSpec spec = test::case_from_yaml(still_block_case(
+      0.175, 0.325, "ppe: {operator: consistent, source: divergence, tolerance: 1.0e-8, "
+                    "hydrostatic_split: true}"));
+  ASSERT_EQ(spec.numerics.pressure_gradient, PressureGradientKind::symmetric);
+  Simulation sim(spec);
+  const Real level = sim.solver().params().hydrostatic_level;
+  EXPECT_NEAR(level, 0.215, 1e-12);  // the top row of the dx lattice
+  Real max_speed = 0;
+  test::run_until(sim, 0.2, [&](const Simulation& s, const StepStats&) {
+    max_speed = std::max(max_speed, s.totals().max_speed);
+  });
+  const auto& ps = sim.particles();
+  Real worst_p = 0;
+  std::size_t in_block = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.kind[i] != ParticleKind::fluid) continue;
+    if (ps.zone[i] == 0 && ps.n[i] < 0.5) ++in_block;
+    worst_p = std::max(worst_p, std::abs(ps.p[i] - kRho * kGrav * (level - ps.r[i][1])));
+  }
+  fmt::print("shifted still block, hydrostatic split: max speed {:.3e} m/s over 0.2 s, largest "
+             "|p - rho0 g (level - y)| {:.3e} Pa ({} particles inside the block)\n",
+             max_speed, worst_p, in_block);
+  ASSERT_GT(in_block, 25u);
+  EXPECT_LT(max_speed, 1e-6 * std::sqrt(kGrav * 0.22));
+  EXPECT_LT(worst_p, 1e-6 * kRho * kGrav * 0.22);
 }
 
 // Not tested here: the default scheme (symmetric gradient) in a viscous liquid (nu = 1e-2, stiff

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "porosph/app/geometry.hpp"
@@ -207,6 +208,7 @@ SolverParams solver_params_from_case(const CaseSpec& spec) {
   p.ppe_mixed_weight = nm.ppe.mixed_weight;
   p.ppe_solver = nm.ppe.solver;
   p.ppe_reference = nm.ppe.reference;
+  p.hydrostatic_split = nm.ppe.hydrostatic_split;
   p.ppe_tolerance = nm.ppe.tolerance;
   p.ppe_max_iterations = nm.ppe.max_iterations;
   p.damping_duration = nm.damping.duration;
@@ -304,8 +306,26 @@ ParticleStore particles_from_case(const CaseSpec& spec) {
   return ps;
 }
 
+namespace {
+
+/// The solver's parameters for the particles of t = 0: the hydrostatic split takes its zero
+/// level at the top of the water (the highest fluid particle, which the free-surface test
+/// flags), so that p' = 0 on a level surface at rest. A resumed run rebuilds the same t = 0
+/// particles from the case and so the same level.
+SolverParams params_for(const CaseSpec& spec, const ParticleStore& ps) {
+  SolverParams p = solver_params_from_case(spec);
+  if (!p.hydrostatic_split) return p;
+  Real top = -std::numeric_limits<Real>::infinity();
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (ps.kind[i] == ParticleKind::fluid) top = std::max(top, ps.r[i][1]);
+  p.hydrostatic_level = top;
+  return p;
+}
+
+}  // namespace
+
 Simulation::Simulation(const CaseSpec& spec)
-    : spec_(spec), ps_(particles_from_case(spec)), solver_(solver_params_from_case(spec)) {}
+    : spec_(spec), ps_(particles_from_case(spec)), solver_(params_for(spec, ps_)) {}
 
 StepStats Simulation::step(Real dt_cap) {
   StepStats st;

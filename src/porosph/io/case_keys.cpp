@@ -85,6 +85,12 @@ std::vector<CaseKeyDoc> numerics_keys() {
        "turned to zero around porous zones through its stream function (inflow; needs "
        "operator: consistent and a damping zone; docs/flumes.md).",
        "none, inflow"},
+      {"numerics.ppe.hydrostatic_split", "bool", "-", "false",
+       "The consistent projection solves for the pressure less the hydrostatic field of the "
+       "gravity along the non-periodic axes, zero at the top of the water at t = 0; that gravity "
+       "and its hydrostatic pressure gradient cancel exactly and leave the predictor "
+       "(docs/decisions/0007-hydrostatic-split.md). Needs operator: consistent.",
+       "true, false"},
       {"numerics.ppe.tolerance", "real", "-", "1e-05",
        "Relative residual |b - Ax| / |b| at which the solve stops.", "(0, 1)"},
       {"numerics.ppe.max_iterations", "integer", "-", "5000",

@@ -510,6 +510,7 @@ PpeSpec read_ppe(const MapReader& m) {
   p.solver = read_choice(m, "solver", solver_choices(), p.solver);
   p.op = read_choice(m, "operator", operator_choices(), p.op);
   p.reference = read_choice(m, "reference", reference_choices(), p.reference);
+  p.hydrostatic_split = m.get("hydrostatic_split", p.hydrostatic_split);
   p.tolerance = m.get("tolerance", p.tolerance);
   p.max_iterations = m.get("max_iterations", p.max_iterations);
   p.where = SourceRef{m.path(), m.line()};
@@ -953,8 +954,17 @@ void check_ppe_reference(const Ctx& ctx, const CaseSpec& s) {
             "inflow needs numerics.ppe.operator: consistent");
 }
 
+/// numerics.ppe.hydrostatic_split changes the unknown of the consistent projection only.
+void check_hydrostatic_split(const Ctx& ctx, const CaseSpec& s) {
+  const PpeSpec& p = s.numerics.ppe;
+  if (p.hydrostatic_split && p.op != PpeOperatorKind::consistent)
+    fail_at(ctx, p.where.line, p.where.path + ".hydrostatic_split",
+            "true needs numerics.ppe.operator: consistent");
+}
+
 void check_case(const Ctx& ctx, const CaseSpec& s) {
   check_damping_zone(ctx, s);
+  check_hydrostatic_split(ctx, s);
   check_ppe_reference(ctx, s);
   for (const auto& f : s.fluid) check_inside_domain(ctx, s.domain, f.shape, f.where);
   for (const auto& w : s.walls) {
@@ -1097,7 +1107,7 @@ std::string numerics_yaml(const NumericsSpec& n) {
   return fmt::format(
       "numerics:\n  dx: {}\n  h_over_dx: {}\n  kernel: {}\n  cfl: {}\n  dt_max: {}\n"
       "  dt_min: {}\n  free_surface_threshold: {}\n  wall_layers: {}\n  pressure_gradient: {}\n"
-      "  ppe:\n    operator: {}\n    source: {}\n    mixed_weight: {}\n    solver: {}\n    reference: {}\n    tolerance: {}\n"
+      "  ppe:\n    operator: {}\n    source: {}\n    mixed_weight: {}\n    solver: {}\n    reference: {}\n    hydrostatic_split: {}\n    tolerance: {}\n"
       "    max_iterations: {}\n"
       "  shifting:\n    enabled: {}\n    coefficient: {}\n"
       "  damping:\n    duration: {}\n    timescale: {}\n"
@@ -1107,7 +1117,8 @@ std::string numerics_yaml(const NumericsSpec& n) {
       name_of(gradient_choices(), n.pressure_gradient), name_of(operator_choices(), n.ppe.op),
       name_of(source_choices(), n.ppe.source),
       num(n.ppe.mixed_weight), name_of(solver_choices(), n.ppe.solver),
-      name_of(reference_choices(), n.ppe.reference), num(n.ppe.tolerance),
+      name_of(reference_choices(), n.ppe.reference), bool_text(n.ppe.hydrostatic_split),
+      num(n.ppe.tolerance),
       n.ppe.max_iterations, bool_text(n.shifting.enabled), num(n.shifting.coefficient),
       num(n.damping.duration), num(n.damping.timescale), bool_text(n.packing.enabled),
       num(n.packing.tolerance), n.packing.max_iterations);

@@ -114,6 +114,7 @@ struct PpeSpec {
   Real mixed_weight = 0.5;   ///< mixed: weight of the density-invariant part in [0, 1]
   PpeSolverKind solver = PpeSolverKind::cg_jacobi;
   PpeReferenceKind reference = PpeReferenceKind::none;  ///< numerics.ppe.reference
+  bool hydrostatic_split = false;  ///< numerics.ppe.hydrostatic_split
   Real tolerance = 1.0e-5;   ///< relative residual |b - Ax| / |b|
   int max_iterations = 5000;
   SourceRef where;  ///< the numerics.ppe map (for the checks against other sections)

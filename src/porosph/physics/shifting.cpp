@@ -24,7 +24,7 @@ ShiftField compute_shifts(const K& k, const PairContext& ctx, const ParticleStor
     VecD gradC{};
     bool near = false;
     for_each_neighbor(ctx, i, [&](std::size_t j, const VecD& r_ij, Real r) {
-      const Real V_j = ps.m[j] / (ps.kind[j] == ParticleKind::wall ? ps.rho[i] : ps.rho[j]);
+      const Real V_j = ps.m[j] / (ps.n[j] * sp.rho0);
       const Real ratio = k.W(r) / w_dx;
       gradC += (V_j * (1.0 + R * ratio * ratio * ratio * ratio) * k.F(r)) * r_ij;
       if (ps.surface[j]) near = true;

@@ -2,7 +2,11 @@
 // Fickian particle shifting, Lind, Xu, Stansby & Rogers (2012), option (off in the paper's
 // scheme). dr_i = -D grad C_i with D = A h |u|_max dt and
 //   grad C_i = sum_j V_j (1 + R (W_ij / W(dx))^4) grad_i W_ij,  R = 0.2
-// (the tensile correction of Monaghan 2000 as used by Lind et al.). Free-surface particles are
+// (the tensile correction of Monaghan 2000 as used by Lind et al.), with the reference volumes
+// V_j = m_j / (n_j rho0): C is then the number density relative to n(x) / dx^2, 1 in clear water
+// and inside a porous zone alike, and shifting evens out particles toward n(x) / dx^2 (Lind et
+// al.'s incompressible V_j = m_j / rho0 where n = 1; the summation volume m_j / rho*_j would make
+// C a Shepard sum, near 1 however compressed the particles are). Free-surface particles are
 // not shifted; their neighbours are shifted only tangentially to the surface (normal removed).
 // Velocities are corrected to the shifted position by a first-order Taylor expansion.
 
@@ -16,9 +20,10 @@ struct ShiftingParams {
   Real dx;
   Real diffusion;     ///< D [m^2]
   Real max_fraction;  ///< cap on |dr| as a fraction of dx
+  Real rho0;          ///< reference density [kg/m^3]
 };
 
-/// Shifts fluid particles in place (positions and velocities). Uses ps.rho as the density.
+/// Shifts fluid particles in place (positions and velocities); V_j = m_j / (n_j rho0).
 /// Returns the largest shift [m].
 Real apply_shifting_lind2012(const Kernel& kernel, const PairContext& ctx, ParticleStore& ps,
                              const ShiftingParams& params);

@@ -100,24 +100,39 @@ void gradient_row(const K& k, const ConsistentInput& in, const ConsistentSystem&
     row.constant = n_i * row.constant;
   };
   VecD self{};
+  // A fluid particle that is no unknown (a free-surface particle) holds its known pressure,
+  // which enters the affine part.
   auto add = [&](std::size_t slot, const VecD& w) {
     const std::int32_t u = sys.unknown_of[slot];
-    if (u >= 0) row.terms.emplace_back(u, w);
+    if (u >= 0) {
+      row.terms.emplace_back(u, w);
+    } else if (in.dirichlet != nullptr && ps.kind[slot] == ParticleKind::fluid) {
+      row.constant += (*in.dirichlet)[slot] * w;
+    }
   };
   if (in.symmetric) {
     // (grad p / rho)_i = sum_j m_j (p_i / rho_i^2 + p_j / rho_j^2) grad_i W_ij, reference
     // densities: its adjoint is the difference divergence (Shao & Lo 2003 / paper eq. 3-4).
+    VecD neighbours{};  // sum of the neighbours' coefficients
     for_each_neighbor(in.ctx, i, [&](std::size_t j, const VecD& r_ij, Real r) {
       const Real rho_j = ps.n[j] * in.rho0;
       const VecD gW = k.F(r) * r_ij;
       self += (ps.m[j] / (rho_i * rho_i)) * gW;
+      const VecD c_j = (ps.m[j] / (rho_j * rho_j)) * gW;
+      neighbours += c_j;
       if (ps.kind[j] == ParticleKind::fluid || in.walls_solved) {
-        add(j, (ps.m[j] / (rho_j * rho_j)) * gW);
+        add(j, c_j);
         return;
       }
-      for (const auto& [f, a] : sys.wall_weights[j]) add(f, (a * ps.m[j] / (rho_j * rho_j)) * gW);
-      row.constant += (sys.wall_constant[j] * ps.m[j] / (rho_j * rho_j)) * gW;
+      for (const auto& [f, a] : sys.wall_weights[j]) add(f, a * c_j);
+      row.constant += sys.wall_constant[j] * c_j;
     });
+    // A free-surface particle with a known non-zero pressure (the hydrostatic split) takes the
+    // difference form sum_j c_j (p_j - p_i), exact for a constant: the symmetric self term
+    // p_i sum_j c_j over its one-sided support would push a particle that rises above the
+    // level (p' > 0) further up. Its own pressure is known, so only the affine part changes:
+    // the columns of G, and with them D and A, stay those of the symmetric form.
+    if (ps.surface[i] && in.dirichlet != nullptr) self = -1.0 * neighbours;
     add(i, self);
     merge_columns(row);
     scale_by_porosity();
@@ -200,13 +215,17 @@ WallRows wall_rows(const ConsistentInput& in, const ConsistentSystem& sys) {
     if (ps.kind[w] != ParticleKind::wall || uw < 0) continue;
     E.col.push_back(uw);
     E.val.push_back(1.0);
+    Real b = sys.wall_constant[w];
     for (const auto& [f, a] : sys.wall_weights[w]) {
       const std::int32_t uf = sys.unknown_of[f];
-      if (uf < 0) continue;
+      if (uf < 0) {
+        if (in.dirichlet != nullptr) b += a * (*in.dirichlet)[f];  // a free-surface neighbour
+        continue;
+      }
       E.col.push_back(uf);
       E.val.push_back(-a);
     }
-    E.bw.push_back(sys.wall_constant[w]);
+    E.bw.push_back(b);
     E.start.push_back(static_cast<Eigen::Index>(E.col.size()));
   }
   return E;
@@ -444,11 +463,11 @@ Eigen::VectorXd consistent_gradient(const ConsistentSystem& sys, const Eigen::Ve
 }
 
 void scatter_consistent_pressure(const ConsistentSystem& sys, const Eigen::VectorXd& x,
-                                 ParticleStore& ps) {
+                                 ParticleStore& ps, const std::vector<Real>* dirichlet) {
   for_each_particle(ps.size(), [&](std::size_t i) {
     if (ps.kind[i] == ParticleKind::fluid) {
       const std::int32_t u = sys.unknown_of[i];
-      ps.p[i] = u >= 0 ? x[u] : 0.0;
+      ps.p[i] = u >= 0 ? x[u] : dirichlet != nullptr ? (*dirichlet)[i] : 0.0;
     }
   });
   // Walls read fluid pressures only, all written above.

@@ -68,6 +68,10 @@ struct ConsistentInput {
   /// Per slot, the semi-implicit drag factor s_i of the step (docs/porous.md §5); the corrector
   /// is u = u* - dt S (G p + c), so A = D S G. nullptr: S = I.
   const std::vector<Real>* drag_scale = nullptr;
+  /// Per slot, the known pressure of the free-surface particles (nullptr: 0). Non-zero with
+  /// the hydrostatic split (numerics.ppe.hydrostatic_split), where the unknown is the pressure
+  /// less the hydrostatic field, p' = p - p_h, and p = 0 on the surface reads p' = -p_h.
+  const std::vector<Real>* dirichlet = nullptr;
 };
 
 /// Builds G, c, V and A = D S G (D = G^T V) at the current positions.
@@ -84,9 +88,9 @@ Eigen::VectorXd consistent_rhs(const ConsistentSystem& sys, const ParticleStore&
 /// interior pressures x (without the drag factor S).
 Eigen::VectorXd consistent_gradient(const ConsistentSystem& sys, const Eigen::VectorXd& x);
 
-/// Writes the pressures into ps.p: x on unknowns, 0 on the free surface, the extrapolation on
-/// walls.
+/// Writes the pressures into ps.p: x on unknowns, the known value on the free surface
+/// (dirichlet per slot; nullptr: 0), the extrapolation on walls.
 void scatter_consistent_pressure(const ConsistentSystem& sys, const Eigen::VectorXd& x,
-                                 ParticleStore& ps);
+                                 ParticleStore& ps, const std::vector<Real>* dirichlet = nullptr);
 
 }  // namespace porosph

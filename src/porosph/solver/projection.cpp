@@ -211,13 +211,16 @@ void ProjectionSolver::predictor(ParticleStore& ps, Real dt) {
   accel_.assign(ps.size(), VecD{});
   const bool turbulent = p_.turbulence == TurbulenceKind::smagorinsky;
   if (turbulent) update_eddy_viscosity(ps);
+  // With the hydrostatic split, gravity along the non-periodic axes is balanced exactly by the
+  // hydrostatic pressure and leaves the momentum equation (SolverParams::split_gravity).
+  const VecD body = p_.gravity - p_.split_gravity();
   visit_kernel(kernel_, [&](const auto& k) {
     for_each_particle(ps.size(), [&](std::size_t i) {
       ps.r0[i] = ps.r[i];
       ps.u0[i] = ps.u[i];
       if (ps.kind[i] != ParticleKind::fluid) return;
       const VecD f =
-          p_.gravity + viscous_acceleration_morris1997(k, ctx, ps, i, p_.nu, p_.rho0, p_.eta2(),
+          body + viscous_acceleration_morris1997(k, ctx, ps, i, p_.nu, p_.rho0, p_.eta2(),
                                                        turbulent ? &nu_t_ : nullptr);
       accel_[i] = f;
     });
@@ -371,8 +374,18 @@ void ProjectionSolver::consistent_projection(ParticleStore& ps, Real dt, StepSta
   Real div_weight = 1.0;
   {
     ScopedPhase timer(timers_, Phase::ppe_assembly);
-    ConsistentInput in{ps, ctx, kernel_, p_.rho0, p_.gravity};
+    // The hydrostatic split: the unknown is p' = p - p_h; the walls' hydrostatic correction
+    // keeps only the gravity left in the predictor, and the surface holds p' = -p_h.
+    ConsistentInput in{ps, ctx, kernel_, p_.rho0, p_.gravity - p_.split_gravity()};
     in.drag_scale = &drag_scale_;
+    if (p_.hydrostatic_split) {
+      dirichlet_.assign(ps.size(), 0.0);
+      for_each_particle(ps.size(), [&](std::size_t i) {
+        if (ps.kind[i] == ParticleKind::fluid && ps.surface[i])
+          dirichlet_[i] = -p_.hydrostatic_pressure(ps.r[i]);
+      });
+      in.dirichlet = &dirichlet_;
+    }
     // With no free-surface particle (closed or wall-bounded periodic channel) the pressure
     // level is free, but the symmetric gradient of a constant is not zero (G 1 != 0 wherever
     // the lattice is not uniform: walls on dx against a porous lattice on dx / sqrt(n),
@@ -423,7 +436,7 @@ void ProjectionSolver::consistent_projection(ParticleStore& ps, Real dt, StepSta
   Eigen::VectorXd volume(nu);
   for (Eigen::Index k = 0; k < nu; ++k) {
     const std::size_t i = csys_.slot_of_unknown[static_cast<std::size_t>(k)];
-    ppe_x_[k] = ps.p[i];
+    ppe_x_[k] = ps.p[i] - (p_.hydrostatic_split ? p_.hydrostatic_pressure(ps.r[i]) : 0.0);
     volume[k] = ps.m[i] / ps.rho[i];
   }
   const PpeResult res =
@@ -435,14 +448,17 @@ void ProjectionSolver::consistent_projection(ParticleStore& ps, Real dt, StepSta
   if (!res.converged)
     throw InstabilityError(
         ppe_failure_message(res, p_, csys_.A, rhs, ppe_x_, csys_.slot_of_unknown, ps));
-  scatter_consistent_pressure(csys_, ppe_x_, ps);
+  scatter_consistent_pressure(csys_, ppe_x_, ps, p_.hydrostatic_split ? &dirichlet_ : nullptr);
   const Eigen::VectorXd grad = consistent_gradient(csys_, ppe_x_);
+  const VecD grad_ph = p_.rho0 * p_.split_gravity();
   for_each_particle(csys_.slot_of_fluid.size(), [&](std::size_t f) {
     const std::size_t i = csys_.slot_of_fluid[f];
     const VecD g{{grad[static_cast<Eigen::Index>(2 * f)], grad[static_cast<Eigen::Index>(2 * f + 1)]}};
     ps.u[i] -= (dt * drag_scale_[i]) * g;
-    ps.grad_p[i] = ps.rho[i] * g / ps.n[i];
+    ps.grad_p[i] = ps.rho[i] * g / ps.n[i] + grad_ph;
   });
+  if (p_.hydrostatic_split)  // back to the full pressure p = p' + p_h
+    for_each_particle(ps.size(), [&](std::size_t i) { ps.p[i] += p_.hydrostatic_pressure(ps.r[i]); });
   advance_positions(ps, dt);
 }
 
@@ -500,7 +516,7 @@ StepStats ProjectionSolver::step(ParticleStore& ps, Real dt_cap, Real time) {
   if (p_.shifting) {
     ensure_neighbors_current(ps);
     const Real u_max = max_over_fluid(ps, [&](std::size_t i) { return norm(ps.u[i]); });
-    const ShiftingParams sp{p_.dx, p_.shifting_coefficient * p_.h * u_max * dt, 0.2};
+    const ShiftingParams sp{p_.dx, p_.shifting_coefficient * p_.h * u_max * dt, 0.2, p_.rho0};
     st.max_shift = apply_shifting_lind2012(kernel_, pair_context(ps), ps, sp);
   }
   if (time < p_.damping_duration) {

@@ -31,6 +31,12 @@ struct SolverParams {
   Real ppe_mixed_weight = 0.5;
   PpeSolverKind ppe_solver = PpeSolverKind::cg_jacobi;
   PpeReferenceKind ppe_reference = PpeReferenceKind::none;
+  /// numerics.ppe.hydrostatic_split: the projection solves for p' = p - p_h, p_h the
+  /// hydrostatic field of the gravity components along the non-periodic axes with its zero at
+  /// y = hydrostatic_level; those components and grad p_h cancel exactly and leave the
+  /// predictor (docs/decisions/0007-hydrostatic-split.md).
+  bool hydrostatic_split = false;
+  Real hydrostatic_level = 0.0;  ///< [m], the top of the water at t = 0 (app/simulation.cpp)
   Real ppe_tolerance = 1.0e-6;
   int ppe_max_iterations = 2000;
   Real damping_duration = 0.0;   ///< initial velocity damping acts while t < this [s]
@@ -41,6 +47,21 @@ struct SolverParams {
   std::vector<PorousZone> porous_zones;  ///< resistance parameters and outline per zone id
   PorosityFieldParams porosity_field;    ///< interface width and periodic axes of n(x)
   DampingZoneParams damping_zone;        ///< flow.damping_zone (disabled when absent)
+
+  /// The gravity that the hydrostatic split takes out of the predictor (zero without it): the
+  /// components along the non-periodic axes (a periodic axis cannot carry a linear pressure).
+  [[nodiscard]] VecD split_gravity() const {
+    VecD g{};
+    if (!hydrostatic_split) return g;
+    for (int k = 0; k < 2; ++k)
+      if (!periodicity.periodic[static_cast<std::size_t>(k)]) g[k] = gravity[k];
+    return g;
+  }
+  /// p_h(r) = rho0 g_s . (r - r_level), r_level = (0, hydrostatic_level) [Pa].
+  [[nodiscard]] Real hydrostatic_pressure(const VecD& r) const {
+    const VecD gs = split_gravity();
+    return rho0 * (gs[0] * r[0] + gs[1] * (r[1] - hydrostatic_level));
+  }
 
   [[nodiscard]] Real eta2() const { return 0.01 * h * h; }  ///< (0.1 h)^2, paper eq. 5-6
   [[nodiscard]] Kernel make_kernel() const {

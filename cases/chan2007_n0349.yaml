@@ -56,7 +56,14 @@ porous:
     d50: 0.01
 flow:
   damping_zone: {x_min: 5.5, x_max: 6.0, velocity: 0.13, profile: uniform, tau: 0.2, spin_up: 20}
-output: {directory: output/chan2007_n0349, interval: 1.0, checkpoint_interval: 10}
+output:
+  directory: output/chan2007_n0349
+  interval: 1.0
+  checkpoint_interval: 10
+  # U, V, vorticity, p and n on a grid around the block at every output time, and their
+  # means over probes.averaging: the fields and back-vortex metrics of tools/post_flume.py
+  # (docs/post-processing.md); the same grid at every dx, for the convergence comparison.
+  grid: {min: [2.5, 0.005], max: [3.6, 0.215], spacing: 0.01}
 probes:
   interval: 0.1
   averaging: {start: 20, end: 100}

@@ -56,7 +56,14 @@ flow:
   damping_zone:
     {x_min: 52.0, x_max: 60.0, velocity: 1.0, profile: log_law, depth: 2.4, roughness: 0.01,
      tau: 1.0, spin_up: 20}
-output: {directory: output/flume60_b12_n0125, interval: 1.0, checkpoint_interval: 10}
+output:
+  directory: output/flume60_b12_n0125
+  interval: 1.0
+  checkpoint_interval: 10
+  # U, V, vorticity, p and n on a grid around the block at every output time, and their
+  # means over probes.averaging: the fields and back-vortex metrics of tools/post_flume.py
+  # (docs/post-processing.md); the same grid at every dx, for the convergence comparison.
+  grid: {min: [24.0, 0.05], max: [40.0, 2.35], spacing: 0.1}
 probes:
   interval: 0.2
   averaging: {start: 20, end: 100}

@@ -12,7 +12,8 @@
 #    holds a depth-averaged U0 = 1.0 m/s with a rough-bed log-law profile (ks = 0.01 m,
 #    z0 = ks/30; u* = 0.053 m/s), the profile a hydraulic engineer expects of a 2.4 m deep
 #    current over a flume bed. No slope: in the periodic channel the current is driven by the
-#    damping zone alone (docs/decisions/0005-damping-zone.md).
+#    damping zone and a discharge drive (a body force along x set by a PI law on the inflow,
+#    T = 2 s; docs/decisions/0005-damping-zone.md, 0008-discharge-drive.md).
 #  - d50 = 0.15 m: the paper's "particle size is 0.15" read as the stone size (METHOD.md reads
 #    it as the text's dx; either way no other size is given). Wu 2020 eq. 12 (METHOD.md §2):
 #    Kp = 5.8e-6 m^2, Cf = 0.34.
@@ -52,7 +53,7 @@ porous:
 flow:
   damping_zone:
     {x_min: 52.0, x_max: 60.0, velocity: 1.0, profile: log_law, depth: 2.4, roughness: 0.01,
-     tau: 1.0, spin_up: 20}
+     tau: 1.0, spin_up: 20, drive_time: 2.0}
 output:
   directory: output/flume60_b15_n050
   interval: 1.0

@@ -75,6 +75,8 @@ Checkpoint sample_checkpoint() {
   c.next_output = 0.005;
   c.snapshot_count = 1;
   c.ppe_iterations_total = 17;
+  c.drive_force = 0.0123;
+  c.drive_integral = -4.5e-3;
   c.particles = sim.particles();
   return c;
 }
@@ -92,8 +94,31 @@ TEST_F(Checkpoints, RoundTripIsExact) {
   EXPECT_TRUE(same_bits(d.next_output, c.next_output));
   EXPECT_EQ(d.snapshot_count, c.snapshot_count);
   EXPECT_TRUE(same_bits(d.ppe_iterations_total, c.ppe_iterations_total));
+  EXPECT_TRUE(same_bits(d.drive_force, c.drive_force));
+  EXPECT_TRUE(same_bits(d.drive_integral, c.drive_integral));
   expect_same_state(c.particles, d.particles);
   EXPECT_EQ(encode_checkpoint(d), bytes);  // every field, work fields included
+}
+
+TEST_F(Checkpoints, VersionOneIsReadWithTheDriveAtRest) {
+  // A version-1 file is a version-2 file without the drive's two doubles after the runner
+  // bookkeeping (header 24 bytes, then 7 x 8 bytes of run state and bookkeeping).
+  const Checkpoint c = sample_checkpoint();
+  const std::string v2 = encode_checkpoint(c);
+  constexpr std::size_t kDrive = 24 + 7 * 8;
+  std::string v1 = v2.substr(0, kDrive) + v2.substr(kDrive + 16, v2.size() - kDrive - 16 - 8);
+  v1[8] = 1;
+  std::uint64_t payload = 0;
+  std::memcpy(&payload, v1.data() + 16, 8);
+  payload -= 16;
+  std::memcpy(v1.data() + 16, &payload, 8);
+  const std::uint64_t h = fnv1a64(v1);
+  v1.append(reinterpret_cast<const char*>(&h), 8);
+  const Checkpoint d = decode_checkpoint(v1, "v1.bin");
+  EXPECT_EQ(d.drive_force, 0.0);
+  EXPECT_EQ(d.drive_integral, 0.0);
+  EXPECT_EQ(d.steps, c.steps);
+  expect_same_state(c.particles, d.particles);
 }
 
 void expect_rejected(const std::string& bytes, const std::string& why) {
@@ -117,11 +142,11 @@ TEST_F(Checkpoints, CorruptionIsRejectedWithItsReason) {
   expect_rejected("not a checkpoint at all, just some text", "bad magic");
   expect_rejected(std::string(), "too short");
   // A future version, checksum recomputed: refused by version, not by checksum.
-  std::string v2 = good.substr(0, good.size() - 8);
-  v2[8] = 2;
-  const std::uint64_t h = fnv1a64(v2);
-  v2.append(reinterpret_cast<const char*>(&h), 8);
-  expect_rejected(v2, "format version 2 is not supported");
+  std::string v3 = good.substr(0, good.size() - 8);
+  v3[8] = 3;
+  const std::uint64_t h = fnv1a64(v3);
+  v3.append(reinterpret_cast<const char*>(&h), 8);
+  expect_rejected(v3, "format version 3 is not supported");
 }
 
 TEST_F(Checkpoints, FieldsAreCheckedAfterTheChecksum) {

@@ -9,24 +9,17 @@
 //    under the free surface) stays within 0.5 %, and the mean velocity is steady: its change
 //    over the second half of the run is under 1 % of U0.
 //  - Issue 3: a current through a porous block on the bed (the paper's 0.15 m x 0.075 m block,
-//    n = 0.475, at coarse dx) for 10 s: fluid volume within 0.5 %, and the number of particles in
-//    the interface band (the 2-dx layer where n ramps) within 10 % of the integral of n / dx^2
-//    over the band, at every sampled time.
+//    n = 0.475, at coarse dx) for 10 s: fluid volume within 0.5 %, the inflow held by the drive
+//    within 2 % of U0 (1 s means), and (DISABLED, not met) the number of particles in the
+//    interface band (the 2-dx layer where n ramps) within 10 % of the integral of n / dx^2 over
+//    the band, as 1 s means.
+//  - Discharge drive (docs/decisions/0008-discharge-drive.md): the PI law settles on the loss of
+//    a model channel (oracle: f = loss(U0)) and holds its limit without wind-up.
 //
-// The scheme is the reference-flow projection (docs/flumes.md "Reference-flow projection"):
-// consistent operator, renormalised gradient, D (u - u_ref) = 0 with u_ref the zone's inflow
-// profile. The two channel runs are laminar: with Smagorinsky SPS the same channel grows a
-// lattice-scale noise (max div u 0.03 -> 2.3 1/s over 5 s) and loses surface particles
-// (docs/flumes.md); the zone and the volume are what these runs test.
-//
-// DISABLED (2026-12-13): the porous-block run does not pass yet and is kept out of `make test`
-// until the numerics hold a current through and behind a block: with the reference-flow
-// projection it stops at 0.26 s above the block and the coarse verification flume at 0.78 s in
-// the wake, where the flow is far from any reference; with the other schemes within 0.15-2 s
-// (docs/flumes.md "Reference-flow projection", "Scheme"); with the hydrostatic split and the
-// symmetric gradient at 3.99 s, the free surface behind the block (docs/flumes.md "Hydrostatic
-// split").
-// Run it with: test_flume --gtest_also_run_disabled_tests --gtest_filter='flume.*'
+// The zone-only channel runs use the reference-flow projection (docs/flumes.md "Reference-flow
+// projection"): consistent operator, renormalised gradient, D (u - u_ref) = 0 with u_ref the
+// zone's inflow profile, laminar. The drive and porous-block runs use the scheme of the shipped
+// flume cases (symmetric gradient, AMG, shifting, SPS) with the drive.
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -52,6 +45,12 @@ namespace {
 constexpr const char* kFlumeNumerics =
     "pressure_gradient: corrected, "
     "ppe: {operator: consistent, source: divergence, reference: inflow, tolerance: 1.0e-6}";
+// The scheme of the shipped flume cases (cases/chan2007_n0349.yaml, docs/flumes.md "Scheme"):
+// the consistent projection with the symmetric gradient, AMG, shifting.
+constexpr const char* kShippedNumerics =
+    "pressure_gradient: symmetric, "
+    "ppe: {operator: consistent, source: divergence, solver: amg_pcg, tolerance: 1.0e-5}, "
+    "shifting: {enabled: true, coefficient: 2.0}";
 
 struct Channel {
   Real length = 1.0;
@@ -64,6 +63,8 @@ struct Channel {
   Real dt_max = 0.005;
   std::string turbulence = "smagorinsky";  ///< physics.turbulence.model
   std::string porous;  ///< the porous: section, or empty
+  std::string numerics = kFlumeNumerics;  ///< inside numerics: {dx, dt_max, ...}
+  Real drive_time = 0;  ///< flow.damping_zone.drive_time (0: no drive)
 };
 
 std::string channel_case(const Channel& c) {
@@ -79,14 +80,16 @@ walls:
   - tank: {{min: [0, 0], max: [{L}, {ytop}], sides: [bottom]}}
 {porous}
 flow:
-  damping_zone: {{x_min: {z0}, x_max: {L}, velocity: {u0}, tau: {tau}}}
+  damping_zone: {{x_min: {z0}, x_max: {L}, velocity: {u0}, tau: {tau}{drive}}}
 time: {{end: 100}}
 )",
                      fmt::arg("ylo", -3 * c.dx), fmt::arg("L", c.length),
                      fmt::arg("ytop", 2 * c.depth), fmt::arg("dx", c.dx),
-                     fmt::arg("dtmax", c.dt_max), fmt::arg("turb", c.turbulence), fmt::arg("num", kFlumeNumerics),
+                     fmt::arg("dtmax", c.dt_max), fmt::arg("turb", c.turbulence), fmt::arg("num", c.numerics),
                      fmt::arg("D", c.depth), fmt::arg("ui", c.u_init), fmt::arg("porous", c.porous),
-                     fmt::arg("z0", c.zone_min), fmt::arg("u0", c.u0), fmt::arg("tau", c.tau));
+                     fmt::arg("z0", c.zone_min), fmt::arg("u0", c.u0), fmt::arg("tau", c.tau),
+                     fmt::arg("drive", c.drive_time > 0 ? fmt::format(", drive_time: {}", c.drive_time)
+                                                         : std::string()));
 }
 
 /// Mass-weighted mean U of the fluid.
@@ -270,6 +273,67 @@ TEST(flume, RelaxationIsExactOverAStep) {
   EXPECT_EQ(ps.u[1][1], 0.2);
 }
 
+/// A channel's bulk velocity under the drive: dU/dt = f - k U - c U |U| (bed friction and drag
+/// of any form), explicit Euler steps of dt, the drive fed the exact U after each step.
+struct LossyChannel {
+  Real k = 0.5, c = 0.3, u = 0.8;
+  void step(DischargeDrive& d, const DampingZoneParams& z, Real dt) {
+    u += dt * (d.force - k * u - c * u * std::abs(u));
+    d.update(z, u, dt);
+  }
+};
+
+TEST(flume, DischargeDriveSettlesOnTheLossOfTheChannel) {
+  // Oracle: in the steady state U = U0 and f = k U0 + c U0^2, whatever k and c.
+  DampingZoneParams z;
+  z.velocity = 1.0;
+  z.drive_time = 2.0;
+  z.drive_max = 10.0;
+  for (const auto& [k, c] : {std::pair<Real, Real>{0.5, 0.3}, {0.01, 0.0}, {0.0, 2.0}}) {
+    LossyChannel ch{k, c, 0.8};
+    DischargeDrive d;
+    // Linearised about U0, e'' + (2/T + l) e' + e / T^2 = 0 with l = k + 2 c U0, the channel's
+    // own damping: its slow root ~ 1 / (T^2 (2/T + l)) is 0.05 1/s for the stiffest channel
+    // here (l = 4), so 600 s bring the error of 0.2 down by e^-30.
+    for (int s = 0; s < 60000; ++s) ch.step(d, z, 0.01);
+    EXPECT_NEAR(ch.u, z.velocity, 1e-9) << "k " << k << ", c " << c;
+    EXPECT_NEAR(d.force, k * z.velocity + c * z.velocity * z.velocity, 1e-9);
+  }
+  // Without drive_time the drive does nothing.
+  DampingZoneParams off = z;
+  off.drive_time = 0;
+  DischargeDrive d;
+  d.update(off, 0.5, 0.01);
+  EXPECT_EQ(d.force, 0.0);
+  EXPECT_EQ(d.integral, 0.0);
+}
+
+TEST(flume, DischargeDriveHoldsItsLimitWithoutWindUp) {
+  // The loss at U0 (0.8 m/s^2) is above drive_max (0.1): f stays at the limit and the integral
+  // does not grow while it is held there; once the limit is lifted the drive recovers U0.
+  DampingZoneParams z;
+  z.velocity = 1.0;
+  z.drive_time = 1.0;
+  z.drive_max = 0.1;
+  LossyChannel ch{0.5, 0.3, 1.0};
+  DischargeDrive d;
+  Real held_integral = 0;
+  for (int s = 0; s < 3000; ++s) {
+    ch.step(d, z, 0.01);
+    if (s == 200) held_integral = d.integral;
+    if (s > 200) {
+      ASSERT_EQ(d.force, 0.1) << "step " << s;
+      ASSERT_EQ(d.integral, held_integral) << "step " << s;
+    }
+  }
+  // Steady state at the limit: k U + c U^2 = 0.1.
+  EXPECT_NEAR(ch.u, (-0.5 + std::sqrt(0.25 + 4 * 0.3 * 0.1)) / (2 * 0.3), 1e-6);
+  z.drive_max = 10;
+  for (int s = 0; s < 10000; ++s) ch.step(d, z, 0.01);
+  EXPECT_NEAR(ch.u, 1.0, 1e-9);
+  EXPECT_NEAR(d.force, 0.8, 1e-9);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Case keys
 
@@ -307,6 +371,16 @@ TEST(flume, LoaderValidatesTheDampingZone) {
             std::string::npos);
   EXPECT_NE(error_of(replaced("tau: 0.1", "tau: 0.1, x_mid: 2")).find("flow.damping_zone.x_mid: unknown key"),
             std::string::npos);
+  EXPECT_NE(error_of(replaced("tau: 0.1", "tau: 0.1, drive_time: -1"))
+                .find("flow.damping_zone.drive_time: must be >= 0"),
+            std::string::npos);
+  EXPECT_NE(error_of(replaced("tau: 0.1", "tau: 0.1, drive_time: 2, drive_max: 0"))
+                .find("flow.damping_zone.drive_max: must be > 0"),
+            std::string::npos);
+  EXPECT_EQ(s.flow.damping_zone->drive_time, 0.0);
+  const CaseSpec dr = test::case_from_yaml(replaced("tau: 0.1", "tau: 0.1, drive_time: 2.5"));
+  EXPECT_EQ(load_case_from_string(case_to_yaml(dr), "resolved.yaml").flow.damping_zone->drive_time,
+            2.5);
   // numerics.ppe.reference: inflow needs the zone and the consistent operator.
   EXPECT_NE(error_of(replaced("flow:\n  damping_zone: {x_min: 0.7, x_max: 1, velocity: 0.1, tau: 0.1}", ""))
                 .find("numerics.ppe.reference: inflow needs flow.damping_zone"),
@@ -384,58 +458,124 @@ TEST(flume, OpenChannelKeepsVolumeAndSteadyVelocity) {
   EXPECT_NEAR(u_end, c.u0, 0.02 * c.u0);
 }
 
-TEST(flume, DISABLED_PorousBlockKeepsVolumeAndInterfaceNumberDensity) {
-  // Issue 3 item 4: 2 m x 0.2 m channel, U0 = 0.13 m/s, the paper's block (0.15 m x 0.075 m,
-  // n = 0.475, d50 = 0.01 m) at x = 0.8 m, dx = 0.0125 m, 10 s.
-  Channel c;
-  c.length = 2.0;
-  c.depth = 0.2;
-  c.dx = 0.0125;
-  c.u0 = 0.13;
-  c.u_init = 0.13;
-  c.zone_min = 1.6;
-  c.tau = 0.2;
-  constexpr Real kN = 0.475, kX0 = 0.8, kX1 = 0.95, kH = 0.075;
-  c.porous = fmt::format(
-      "porous:\n  - box: {{min: [{}, {}], max: [{}, {}]}}\n    porosity: {}\n    d50: 0.01\n",
-      kX0, -3 * c.dx, kX1, kH, kN);
-  const CaseSpec spec = test::case_from_yaml(channel_case(c));
-  Simulation sim(spec);
-  const Real dx = c.dx;
-  // The interface band: within dx of the block's upstream, top and downstream faces (the layer
-  // across which n ramps from 1 to 0.475), above the bed.
-  auto in_band = [&](const Vec2& x) {
-    const bool outer = x[0] >= kX0 - dx && x[0] < kX1 + dx && x[1] >= 0 && x[1] < kH + dx;
-    const bool core = x[0] >= kX0 + dx && x[0] < kX1 - dx && x[1] < kH - dx;
-    return outer && !core;
-  };
-  // Its expected particle count: the integral of n(x) / dx^2 over the band (fine midpoint rule
-  // on the solver's own porosity field).
-  const SolverParams& sp = sim.solver().params();
-  Real expected = 0;
-  const Real q = dx / 20;
-  for (Real x = kX0 - dx + 0.5 * q; x < kX1 + dx; x += q)
-    for (Real y = 0.5 * q; y < kH + dx; y += q)
-      if (in_band(Vec2{{x, y}}))
-        expected += porosity_at(sp.porous_zones, Vec2{{x, y}}, sp.porosity_field).n * q * q;
-  expected /= dx * dx;
-  const Real vol0 = sim.totals().volume;
-  Real worst_vol = 0, worst_band = 0, next_sample = 0;
-  test::run_until(sim, 10.0, [&](const Simulation& s, const StepStats&) {
-    worst_vol = std::max(worst_vol, std::abs(s.totals().volume - vol0) / vol0);
-    if (s.time() < next_sample - 1e-9) return;
-    next_sample += 0.5;
-    const auto& ps = s.particles();
-    int count = 0;
-    for (std::size_t i = 0; i < ps.size(); ++i)
-      if (ps.kind[i] == ParticleKind::fluid && in_band(ps.r[i])) ++count;
-    worst_band = std::max(worst_band, std::abs(count - expected) / expected);
-  });
-  fmt::print("porous block: volume change {:.3e}; interface band holds {:.1f} particles "
-             "expected, largest deviation {:.3f}; mean U {:.4f} m/s\n",
-             worst_vol, expected, worst_band, mean_u(sim.particles()));
-  EXPECT_LT(worst_vol, 0.005);
-  EXPECT_LT(worst_band, 0.10);
+/// What a 10 s current through the paper's block measures (issue 3 item 4, issue 4 item 1).
+struct BlockRun {
+  Real worst_volume = 0;     ///< largest |V - V0| / V0 of the summation volume
+  Real band_expected = 0;    ///< integral of n / dx^2 over the interface band
+  Real worst_band = 0;       ///< largest |count - expected| / expected of the 1 s means
+  Real worst_band_step = 0;  ///< the same per step
+  int band_windows = 0;
+  Real inflow_mean = 0;   ///< mean inflow after the drive's spin-up [m/s]
+  Real worst_inflow = 0;  ///< largest |mean - U0| of the 1 s means after it [m/s]
+  int inflow_windows = 0;
+  Real u0 = 0;
+};
+
+/// 2 m x 0.2 m channel, U0 = 0.13 m/s, the paper's block (0.15 m x 0.075 m, n = 0.475,
+/// d50 = 0.01 m) at x = 0.8 m, dx = 0.0125 m, 10 s, with the shipped flumes' scheme and the
+/// discharge drive (T = 1 s). Run once, shared by the two tests below.
+const BlockRun& porous_block_run() {
+  static const BlockRun result = [] {
+    BlockRun out;
+    Channel c;
+    c.numerics = kShippedNumerics;
+    c.drive_time = 1.0;
+    c.length = 2.0;
+    c.depth = 0.2;
+    c.dx = 0.0125;
+    c.u0 = 0.13;
+    c.u_init = 0.13;
+    c.zone_min = 1.6;
+    c.tau = 0.2;
+    out.u0 = c.u0;
+    constexpr Real kN = 0.475, kX0 = 0.8, kX1 = 0.95, kH = 0.075;
+    c.porous = fmt::format(
+        "porous:\n  - box: {{min: [{}, {}], max: [{}, {}]}}\n    porosity: {}\n    d50: 0.01\n",
+        kX0, -3 * c.dx, kX1, kH, kN);
+    Simulation sim(test::case_from_yaml(channel_case(c)));
+    const Real dx = c.dx;
+    // The interface band: within dx of the block's upstream, top and downstream faces (the
+    // layer across which n ramps from 1 to 0.475), above the bed.
+    auto in_band = [&](const Vec2& x) {
+      const bool outer = x[0] >= kX0 - dx && x[0] < kX1 + dx && x[1] >= 0 && x[1] < kH + dx;
+      const bool core = x[0] >= kX0 + dx && x[0] < kX1 - dx && x[1] < kH - dx;
+      return outer && !core;
+    };
+    // Its expected particle count: the integral of n(x) / dx^2 over the band (fine midpoint
+    // rule on the solver's own porosity field).
+    const SolverParams& sp = sim.solver().params();
+    const Real q = dx / 20;
+    for (Real x = kX0 - dx + 0.5 * q; x < kX1 + dx; x += q)
+      for (Real y = 0.5 * q; y < kH + dx; y += q)
+        if (in_band(Vec2{{x, y}}))
+          out.band_expected +=
+              porosity_at(sp.porous_zones, Vec2{{x, y}}, sp.porosity_field).n * q * q;
+    out.band_expected /= dx * dx;
+    const Real expected = out.band_expected;
+    // Sampled every step, judged as 1 s means: the band holds ~36 particles at this dx, and a
+    // row of the stream over the block top flickers across the band's edge from step to step;
+    // clustering or a void would persist over a window.
+    const Real vol0 = sim.totals().volume;
+    struct Window {
+      Real t = 0, sum = 0;
+      void add(Real dt, Real v) { t += dt, sum += dt * v; }
+    } band, in;
+    int n_inflow = 0;
+    test::run_until(sim, 10.0, [&](const Simulation& s, const StepStats& st) {
+      out.worst_volume = std::max(out.worst_volume, std::abs(s.totals().volume - vol0) / vol0);
+      const auto& ps = s.particles();
+      int count = 0;
+      for (std::size_t i = 0; i < ps.size(); ++i)
+        if (ps.kind[i] == ParticleKind::fluid && in_band(ps.r[i])) ++count;
+      out.worst_band_step = std::max(out.worst_band_step, std::abs(count - expected) / expected);
+      band.add(st.dt, count);
+      if (band.t >= 1.0 - 1e-9) {
+        out.worst_band =
+            std::max(out.worst_band, std::abs(band.sum / band.t - expected) / expected);
+        ++out.band_windows;
+        band = Window{};
+      }
+      if (s.time() <= 3.0 + 1e-9) return;  // the drive's spin-up (3 T)
+      out.inflow_mean += st.inflow.u_mean;
+      ++n_inflow;
+      in.add(st.dt, st.inflow.u_mean);
+      if (in.t >= 1.0 - 1e-9) {
+        out.worst_inflow = std::max(out.worst_inflow, std::abs(in.sum / in.t - c.u0));
+        ++out.inflow_windows;
+        in = Window{};
+      }
+    });
+    out.inflow_mean /= n_inflow;
+    fmt::print("porous block: volume change {:.3e}; interface band holds {:.1f} particles "
+               "expected, largest deviation of the {} 1 s means {:.3f} (per step {:.3f}); "
+               "inflow after 3 s: mean {:.5f} m/s, largest deviation of the {} 1 s means "
+               "{:.2f} % of U0; mean U {:.4f} m/s\n",
+               out.worst_volume, expected, out.band_windows, out.worst_band,
+               out.worst_band_step, out.inflow_mean, out.inflow_windows,
+               100 * out.worst_inflow / c.u0, mean_u(sim.particles()));
+    return out;
+  }();
+  return result;
+}
+
+TEST(flume, PorousBlockCurrentKeepsVolumeAndInflow) {
+  // Issue 3 item 4 (volume) and issue 4 item 1 (the inflow held within 2 %). Measured
+  // 2026-12-13: volume 0.43 %, the inflow's 1 s means within 1.31 % of U0, mean 0.1298 m/s.
+  const BlockRun& r = porous_block_run();
+  EXPECT_LT(r.worst_volume, 0.005);
+  EXPECT_EQ(r.inflow_windows, 7);
+  EXPECT_LT(r.worst_inflow, 0.02 * r.u0);
+  EXPECT_NEAR(r.inflow_mean, r.u0, 0.01 * r.u0);
+}
+
+// DISABLED (2026-12-13): the interface band of the same run is depleted. Its 1 s means fall
+// 13.7 % below the integral of n / dx^2 (36.1 particles; per step 22.5 %), mostly in the layer
+// over the block top (docs/flumes.md "Discharge drive"). Issue 3 asks for 10 %.
+// Run it with: test_flume --gtest_also_run_disabled_tests --gtest_filter='flume.*Porous*'
+TEST(flume, DISABLED_PorousBlockKeepsInterfaceNumberDensity) {
+  const BlockRun& r = porous_block_run();
+  EXPECT_EQ(r.band_windows, 10);
+  EXPECT_LT(r.worst_band, 0.10);
 }
 
 }  // namespace

@@ -157,6 +157,9 @@ def load_run(out_dir, block_index=0):
         end_time = float(summary.get("simulated_time", math.nan))
     except (OSError, ValueError):
         pass
+    # A run that stopped (or was stopped) before the window's end averaged up to where it got.
+    if math.isfinite(end_time) and end_time < averaging[1]:
+        averaging = (averaging[0], max(averaging[0], end_time))
     return Run(out_dir=out_dir, name=str(case.get("name", out_dir.name)),
                dx=float(case["numerics"]["dx"]), block=block_of(case, block_index),
                sections=sections, averaging=averaging, mean=gridio.read_mean(out_dir),

@@ -206,6 +206,7 @@ std::vector<std::string> series_columns(const CaseSpec& spec) {
   if (spec.flow.damping_zone) {
     c.emplace_back("inflow_u");
     c.emplace_back("inflow_rms_deviation");
+    if (spec.flow.damping_zone->drive_time > 0) c.emplace_back("drive_acceleration");
   }
   return c;
 }
@@ -219,19 +220,34 @@ std::vector<Real> series_row(const Simulation& sim, const StepStats& st) {
   if (sim.spec().flow.damping_zone) {
     row.push_back(st.inflow.u_mean);
     row.push_back(st.inflow.u_rms_deviation);
+    if (sim.spec().flow.damping_zone->drive_time > 0) row.push_back(st.drive);
   }
   return row;
 }
 
 /// Statistics of the inflow over t >= flow.damping_zone.spin_up, per step, for summary.json:
 /// the time mean and standard deviation of the depth-averaged inflow velocity, its largest
-/// departure from U0, and the time mean of the profile's RMS deviation from the target.
+/// departure from U0 per step and as 1 s means (consecutive windows of kInflowWindow; the 2-dx
+/// strip holds a few dozen particles, whose step-to-step scatter is a few per cent of U0), the
+/// time mean of the profile's RMS deviation from the target, and the mean discharge drive.
+constexpr double kInflowWindow = 1.0;  // [s]
+
 struct InflowStats {
   std::int64_t steps = 0;
-  double sum = 0, sum2 = 0, max_dev = 0, sum_rms = 0;
+  double sum = 0, sum2 = 0, max_dev = 0, sum_rms = 0, sum_drive = 0;
+  double win_t = 0, win_u = 0, max_dev_window = 0;
+  std::int64_t windows = 0;
 
   void add(const StepStats& st, Real u0) {
     ++steps;
+    sum_drive += st.drive;
+    win_t += st.dt;
+    win_u += st.dt * st.inflow.u_mean;
+    if (win_t >= kInflowWindow - 1e-9) {
+      max_dev_window = std::max(max_dev_window, std::abs(win_u / win_t - u0));
+      ++windows;
+      win_t = win_u = 0;
+    }
     sum += st.inflow.u_mean;
     sum2 += st.inflow.u_mean * st.inflow.u_mean;
     max_dev = std::max(max_dev, std::abs(st.inflow.u_mean - u0));
@@ -244,8 +260,10 @@ struct InflowStats {
     return fmt::format(
         "  \"inflow\": {{\"target_velocity\": {:.9g}, \"spin_up\": {:.9g}, \"steps\": {}, "
         "\"u_mean\": {:.6g}, \"u_std\": {:.6g}, \"max_abs_deviation\": {:.6g}, "
-        "\"mean_rms_profile_deviation\": {:.6g}}},\n",
-        z.velocity, z.spin_up, steps, mean, sd, max_dev, sum_rms / n);
+        "\"max_abs_deviation_1s_mean\": {:.6g}, \"windows_1s\": {}, "
+        "\"mean_rms_profile_deviation\": {:.6g}, \"drive_mean\": {:.6g}}},\n",
+        z.velocity, z.spin_up, steps, mean, sd, max_dev, max_dev_window, windows, sum_rms / n,
+        sum_drive / n);
   }
 };
 
@@ -308,7 +326,8 @@ RunResult run_case(const CaseSpec& spec_in, const RunOptions& opt) {
                                    "case.resolved.yaml)",
                                    dir.string()));
     Checkpoint c = load_last_checkpoint(dir, fingerprint, spec.source_file);
-    sim.restore(std::move(c.particles), c.time, c.steps, c.max_accel);
+    sim.restore(std::move(c.particles), c.time, c.steps, c.max_accel,
+                DischargeDrive{c.drive_force, c.drive_integral});
     next_out = c.next_output;
     ppe_total = c.ppe_iterations_total;
     snaps.count = c.snapshot_count;
@@ -374,6 +393,8 @@ RunResult run_case(const CaseSpec& spec_in, const RunOptions& opt) {
     c.time = sim.time();
     c.steps = sim.steps();
     c.max_accel = sim.solver().max_accel();
+    c.drive_force = sim.solver().drive().force;
+    c.drive_integral = sim.solver().drive().integral;
     c.case_fingerprint = fingerprint;
     c.next_output = next_out;
     c.snapshot_count = snaps.count;

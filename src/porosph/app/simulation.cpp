@@ -234,6 +234,8 @@ SolverParams solver_params_from_case(const CaseSpec& spec) {
     d.depth = z->depth;
     d.roughness = z->roughness;
     d.exponent = z->exponent;
+    d.drive_time = z->drive_time;
+    d.drive_max = z->drive_max;
   }
   return p;
 }
@@ -341,7 +343,8 @@ StepStats Simulation::step(Real dt_cap) {
   return st;
 }
 
-void Simulation::restore(ParticleStore ps, Real time, std::int64_t steps, Real max_accel) {
+void Simulation::restore(ParticleStore ps, Real time, std::int64_t steps, Real max_accel,
+                         const DischargeDrive& drive) {
   if (ps.size() != ps_.size() || ps.count(ParticleKind::fluid) != ps_.count(ParticleKind::fluid))
     throw InputError(fmt::format(
         "saved state has {} particles ({} fluid) but case '{}' builds {} ({} fluid)", ps.size(),
@@ -350,6 +353,7 @@ void Simulation::restore(ParticleStore ps, Real time, std::int64_t steps, Real m
   time_ = time;
   steps_ = steps;
   solver_.set_max_accel(max_accel);
+  solver_.set_drive(drive);
 }
 
 FluidTotals Simulation::totals() const {

@@ -28,7 +28,8 @@ class Simulation {
   /// Continues from a saved state (a restart): replaces the particles, the time, the step count
   /// and the solver's cross-step state. Throws InputError if the particle count or ids differ
   /// from the case's (the checkpoint is from another case).
-  void restore(ParticleStore ps, Real time, std::int64_t steps, Real max_accel);
+  void restore(ParticleStore ps, Real time, std::int64_t steps, Real max_accel,
+               const DischargeDrive& drive = {});
 
   [[nodiscard]] Real time() const { return time_; }
   [[nodiscard]] std::int64_t steps() const { return steps_; }

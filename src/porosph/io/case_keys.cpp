@@ -265,6 +265,15 @@ std::vector<CaseKeyDoc> flow_keys() {
        "Exponent p of the power law, 1/7 by default (power_law only).", "(0, 1)"},
       {"flow.damping_zone.spin_up", "real", "s", "0",
        "summary.json reports the inflow statistics over t >= spin_up.", ">= 0"},
+      {"flow.damping_zone.drive_time", "real", "s", "0",
+       "Time scale T of the discharge drive: a body force f along x on all the water, set each "
+       "step by f = (2/T) e + (1/T^2) int e dt with e = U0 - (inflow leaving the zone), so that "
+       "the zone's inflow is held at U0 whatever the channel's losses "
+       "(docs/decisions/0008-discharge-drive.md). 0: no drive, the zone alone.",
+       ">= 0"},
+      {"flow.damping_zone.drive_max", "real", "m/s^2", "1",
+       "Largest |f| of the discharge drive (the integral stops growing while |f| is held there).",
+       "> 0"},
   };
 }
 

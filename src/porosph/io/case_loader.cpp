@@ -626,6 +626,8 @@ DampingZoneSpec read_damping_zone(const MapReader& m) {
   z.roughness = m.get("roughness", z.roughness);
   z.exponent = m.get("exponent", z.exponent);
   z.spin_up = m.get("spin_up", z.spin_up);
+  z.drive_time = m.get("drive_time", z.drive_time);
+  z.drive_max = m.get("drive_max", z.drive_max);
   if (z.profile != InflowProfile::uniform && !(z.depth > 0)) {
     const std::string why = fmt::format("profile {} needs the water depth (> 0)",
                                         name_of(profile_choices(), z.profile));
@@ -1163,9 +1165,10 @@ std::string flow_yaml(const FlowSpec& f) {
   return fmt::format(
       "flow:\n  damping_zone:\n    x_min: {}\n    x_max: {}\n    velocity: {}\n    profile: {}\n"
       "    tau: {}\n    bed: {}\n    depth: {}\n    roughness: {}\n    exponent: {}\n"
-      "    spin_up: {}\n",
+      "    spin_up: {}\n    drive_time: {}\n    drive_max: {}\n",
       num(z.x_min), num(z.x_max), num(z.velocity), name_of(profile_choices(), z.profile),
-      num(z.tau), num(z.bed), num(z.depth), num(z.roughness), num(z.exponent), num(z.spin_up));
+      num(z.tau), num(z.bed), num(z.depth), num(z.roughness), num(z.exponent), num(z.spin_up),
+      num(z.drive_time), num(z.drive_max));
 }
 
 }  // namespace

@@ -227,6 +227,8 @@ struct DampingZoneSpec {
   Real roughness = 0.001;     ///< Nikuradse ks [m] (log_law)
   Real exponent = 1.0 / 7.0;  ///< p of the power law [-] (power_law)
   Real spin_up = 0;      ///< inflow statistics of summary.json over t >= spin_up [s]
+  Real drive_time = 0;   ///< time scale T of the discharge drive [s]; 0: no drive
+  Real drive_max = 1.0;  ///< largest |f| of the discharge drive [m/s^2]
   SourceRef where;
 };
 

@@ -143,6 +143,8 @@ std::string encode_checkpoint(const Checkpoint& c) {
   payload.put(c.next_output);
   payload.put(c.snapshot_count);
   payload.put(c.ppe_iterations_total);
+  payload.put(c.drive_force);
+  payload.put(c.drive_integral);
   const ParticleStore& ps = c.particles;
   payload.put(static_cast<std::uint64_t>(ps.size()));
   for_each_field(ps, [&](const auto& v, const char* name) {
@@ -169,7 +171,7 @@ Checkpoint decode_checkpoint(std::string_view bytes, const std::string& source) 
     rd.fail("bad magic (not a porosph checkpoint)");
   (void)rd.get<std::uint64_t>("magic");
   const auto version = rd.get<std::uint32_t>("version");
-  if (version != kCheckpointVersion)
+  if (version != kCheckpointVersion && version != 1)
     rd.fail(fmt::format("format version {} is not supported (this porosph reads version {})",
                         version, kCheckpointVersion));
   const auto dim = rd.get<std::uint32_t>("dimension");
@@ -195,6 +197,10 @@ Checkpoint decode_checkpoint(std::string_view bytes, const std::string& source) 
   c.next_output = rd.get<Real>("next_output");
   c.snapshot_count = rd.get<std::int64_t>("snapshot_count");
   c.ppe_iterations_total = rd.get<double>("ppe_iterations_total");
+  if (version >= 2) {
+    c.drive_force = rd.get<Real>("drive_force");
+    c.drive_integral = rd.get<Real>("drive_integral");
+  }
   const auto count = rd.get<std::uint64_t>("particle count");
   for_each_field(c.particles, [&](auto& v, const char* name) {
     rd.get_array(v, static_cast<std::size_t>(count), name);

@@ -6,6 +6,7 @@
 //            u64 payload size in bytes
 //   payload  run state: f64 time, i64 steps, f64 solver max_accel, u64 case fingerprint;
 //            runner bookkeeping: f64 next_output, i64 snapshot_count, f64 ppe_iterations_total;
+//            (version 2) discharge drive: f64 force, f64 integral;
 //            particles: u64 count N, then every field of ParticleStore as N contiguous
 //            values in declaration order (persistent and per-step work fields alike, so a
 //            restart is exact even if a step reads a work field left by the previous one)
@@ -24,7 +25,8 @@
 
 namespace porosph {
 
-inline constexpr std::uint32_t kCheckpointVersion = 1;
+/// Version 2 added the discharge drive's state; version 1 files are read with a drive at rest.
+inline constexpr std::uint32_t kCheckpointVersion = 2;
 
 /// Everything a run needs to continue exactly where it stopped.
 struct Checkpoint {
@@ -37,6 +39,9 @@ struct Checkpoint {
   Real next_output = 0;           ///< simulated time of the next snapshot [s]
   std::int64_t snapshot_count = 0;///< snapshots written so far (the next file's index)
   double ppe_iterations_total = 0;///< sum of PPE iterations over all steps (for summary.json)
+  // --- discharge drive (flow.damping_zone.drive_time) -------------------------------------
+  Real drive_force = 0;           ///< DischargeDrive::force [m/s^2]
+  Real drive_integral = 0;        ///< DischargeDrive::integral [m]
   // --- particles --------------------------------------------------------------------------
   ParticleStore particles;
 };

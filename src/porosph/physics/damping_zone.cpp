@@ -57,6 +57,22 @@ void apply_damping_zone(const DampingZoneParams& z, ParticleStore& ps, Real dt) 
   });
 }
 
+void DischargeDrive::update(const DampingZoneParams& z, Real u_in, Real dt) {
+  if (!(z.drive_time > 0)) return;
+  const Real T = z.drive_time;
+  const Real e = z.velocity - u_in;
+  const Real trial = integral + e * dt;
+  const Real f = (2.0 / T) * e + trial / (T * T);
+  if (std::abs(f) <= z.drive_max) {
+    integral = trial;
+    force = f;
+    return;
+  }
+  force = std::copysign(z.drive_max, f);
+  // Held at the limit: integrate only where that moves f back toward the band.
+  if (e * f < 0) integral = trial;
+}
+
 InflowSample sample_inflow(const DampingZoneParams& z, const ParticleStore& ps,
                            const Periodicity& per, Real width) {
   InflowSample out;

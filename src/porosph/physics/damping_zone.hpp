@@ -33,6 +33,8 @@ struct DampingZoneParams {
   Real depth = 0;        ///< water depth D of the target profile [m] (log_law, power_law)
   Real roughness = 0.001;  ///< Nikuradse roughness ks [m] (log_law)
   Real exponent = 1.0 / 7.0;  ///< p (power_law)
+  Real drive_time = 0;        ///< T of the discharge drive [s]; 0: no drive
+  Real drive_max = 1.0;       ///< largest |f| of the discharge drive [m/s^2]
 };
 
 /// s(x) in [0, 1]: 0 outside the zone.
@@ -59,6 +61,22 @@ struct InflowSample {
   Real u_mean = 0;  ///< mass-weighted mean U of the strip, the depth-averaged velocity [m/s]
   Real u_rms_deviation = 0;  ///< sqrt(mass-weighted mean of (U - u_t(y))^2) [m/s]
   std::size_t count = 0;     ///< particles in the strip
+};
+
+/// Discharge drive of a periodic flume (docs/decisions/0008-discharge-drive.md): a body force f
+/// along x, the same on all the water, that holds the inflow leaving the zone at U0 against the
+/// channel's losses (bed friction, the block's drag, numerical dissipation), as the pump of a
+/// laboratory flume holds its discharge. A PI law on e = U0 - U_in:
+///   f = (2/T) e + (1/T^2) int e dt,
+/// critically damped with time scale T for a channel whose mean velocity obeys dU/dt = f - loss;
+/// in a steady state the integral holds f = loss. |f| <= drive_max; while f is held at the limit
+/// the integral grows only if that brings f back (conditional integration, no wind-up).
+struct DischargeDrive {
+  Real force = 0;     ///< f, acting on the next step [m/s^2]
+  Real integral = 0;  ///< int e dt [m]
+
+  /// Takes one step's measured inflow U_in over a step dt (no-op without drive_time).
+  void update(const DampingZoneParams& z, Real u_in, Real dt);
 };
 
 [[nodiscard]] InflowSample sample_inflow(const DampingZoneParams& z, const ParticleStore& ps,

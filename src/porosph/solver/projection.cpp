@@ -213,7 +213,7 @@ void ProjectionSolver::predictor(ParticleStore& ps, Real dt) {
   if (turbulent) update_eddy_viscosity(ps);
   // With the hydrostatic split, gravity along the non-periodic axes is balanced exactly by the
   // hydrostatic pressure and leaves the momentum equation (SolverParams::split_gravity).
-  const VecD body = p_.gravity - p_.split_gravity();
+  const VecD body = body_force() - p_.split_gravity();
   visit_kernel(kernel_, [&](const auto& k) {
     for_each_particle(ps.size(), [&](std::size_t i) {
       ps.r0[i] = ps.r[i];
@@ -319,7 +319,7 @@ void ProjectionSolver::solve_ppe(ParticleStore& ps, StepStats& st) {
         ppe_failure_message(res, p_, ppe_.A, ppe_.rhs, ppe_x_, ppe_.particle_of_row, ps));
   std::fill(ps.p.begin(), ps.p.end(), 0.0);
   for (Eigen::Index r = 0; r < rows; ++r) ps.p[ppe_.particle_of_row[static_cast<std::size_t>(r)]] = ppe_x_[r];
-  extrapolate_wall_pressure(kernel_, pair_context(ps), ps, p_.rho0, p_.gravity);
+  extrapolate_wall_pressure(kernel_, pair_context(ps), ps, p_.rho0, body_force());
 }
 
 void ProjectionSolver::corrector(ParticleStore& ps, Real dt) {
@@ -376,7 +376,7 @@ void ProjectionSolver::consistent_projection(ParticleStore& ps, Real dt, StepSta
     ScopedPhase timer(timers_, Phase::ppe_assembly);
     // The hydrostatic split: the unknown is p' = p - p_h; the walls' hydrostatic correction
     // keeps only the gravity left in the predictor, and the surface holds p' = -p_h.
-    ConsistentInput in{ps, ctx, kernel_, p_.rho0, p_.gravity - p_.split_gravity()};
+    ConsistentInput in{ps, ctx, kernel_, p_.rho0, body_force() - p_.split_gravity()};
     in.drag_scale = &drag_scale_;
     if (p_.hydrostatic_split) {
       dirichlet_.assign(ps.size(), 0.0);
@@ -524,8 +524,11 @@ StepStats ProjectionSolver::step(ParticleStore& ps, Real dt_cap, Real time) {
     for_each_particle(ps.size(), [&](std::size_t i) { ps.u[i] *= factor; });
   }
   diagnostics(ps, st);
-  if (p_.damping_zone.enabled)
+  if (p_.damping_zone.enabled) {
     st.inflow = sample_inflow(p_.damping_zone, ps, p_.periodicity, 2.0 * p_.dx);
+    st.drive = drive_.force;
+    if (st.inflow.count > 0) drive_.update(p_.damping_zone, st.inflow.u_mean, dt);
+  }
   return st;
 }
 

@@ -30,6 +30,7 @@ struct StepStats {
   Real max_div_u = 0;       ///< max |div u| over interior fluid particles after the step [1/s]
   Real max_shift = 0;       ///< largest shifting displacement [m]
   InflowSample inflow;      ///< the flow leaving the damping zone (flow.damping_zone only)
+  Real drive = 0;           ///< the discharge drive's body force along x of this step [m/s^2]
 };
 
 class ProjectionSolver {
@@ -53,6 +54,10 @@ class ProjectionSolver {
   /// checkpoints and restored on resume.
   [[nodiscard]] Real max_accel() const { return max_accel_; }
   void set_max_accel(Real a) { max_accel_ = a; }
+  /// The discharge drive's state (flow.damping_zone.drive_time), also carried step to step and
+  /// saved in checkpoints.
+  [[nodiscard]] const DischargeDrive& drive() const { return drive_; }
+  void set_drive(const DischargeDrive& d) { drive_ = d; }
 
   /// Neighbour list at the current positions (rebuilt; no reordering). For diagnostics, probes.
   void refresh_neighbors(const ParticleStore& ps);
@@ -91,6 +96,9 @@ class ProjectionSolver {
   std::vector<VecD> u_ref_;   ///< reference velocity of the projection per slot (ppe.reference)
   PhaseTimers timers_;
   Real max_accel_ = 0;  ///< largest fluid acceleration of the last step, for the force limit
+  DischargeDrive drive_;
+  /// Gravity plus the discharge drive: the body force on the water this step.
+  [[nodiscard]] VecD body_force() const { return p_.gravity + VecD{{drive_.force, 0.0}}; }
   std::vector<VecD> accel_;
   std::vector<Real> nu_t_;        ///< Smagorinsky eddy viscosity per slot [m^2/s] (this step)
   Real max_nu_t_ = 0;             ///< largest nu_t of the last step, for the viscous dt limit

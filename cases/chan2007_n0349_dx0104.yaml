@@ -47,7 +47,7 @@ numerics:
   cfl: 0.2
   dt_max: 0.005
   pressure_gradient: symmetric
-  ppe: {operator: consistent, source: divergence, solver: amg_pcg, tolerance: 1.0e-5}
+  ppe: {operator: consistent, source: divergence, solver: amg_pcg, tolerance: 1.0e-3}
   shifting: {enabled: true, coefficient: 2.0}
 fluid:
   - box: {min: [0, 0], max: [6.0008, 0.22]}

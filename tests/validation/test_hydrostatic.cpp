@@ -95,6 +95,36 @@ TEST(Hydrostatic, SplitKeepsTheDefaultGradientAtRestInviscid) {
   EXPECT_EQ(r.fluid_after, r.fluid_before);
 }
 
+TEST(Hydrostatic, SplitLetsAParticleAloneFallUnderGravity) {
+  // The split takes gravity out of the predictor; the pressure of a surface particle's row gives
+  // it back only through neighbours. A particle alone above the water (a splash) has none: its
+  // row must act on the full pressure (0) with the full gravity, so that it falls freely,
+  // v = -g t exactly (a constant acceleration under the step's Euler velocity and trapezoidal
+  // position updates), and does not fly on without weight.
+  std::string yaml =
+      tank_case("{dx: 0.005, dt_max: 2.0e-3, ppe: {hydrostatic_split: true}}", "1.0e-6");
+  yaml = test::replace_once(yaml, "  - box: {min: [0, 0], max: [0.2, 0.1]}\n",
+                            "  - box: {min: [0, 0], max: [0.2, 0.1]}\n"
+                            "  - box: {min: [0.1, 0.14], max: [0.105, 0.145]}\n");
+  Simulation sim(test::case_from_yaml(yaml));
+  const auto alone = [&](const Simulation& s) {
+    const auto& ps = s.particles();
+    std::size_t top = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      if (ps.kind[i] == ParticleKind::fluid && ps.r[i][1] > ps.r[top][1]) top = i;
+    return top;
+  };
+  const Real y0 = sim.particles().r[alone(sim)][1];
+  ASSERT_NEAR(y0, 0.1425, 1e-12);
+  test::run_until(sim, 0.05);
+  const auto& ps = sim.particles();
+  const std::size_t i = alone(sim);
+  const Real t = sim.time();
+  EXPECT_NEAR(ps.u[i][1], -kG * t, 1e-9 * kG * t);
+  EXPECT_NEAR(ps.u[i][0], 0.0, 1e-12);
+  EXPECT_NEAR(ps.r[i][1], y0 - 0.5 * kG * t * t, 1e-9);
+}
+
 // The split is a change of unknown, p = p' + p_h with p_h linear: with the renormalised
 // gradient, exact for linear fields, a flow must come out the same with and without it. The
 // oracle: 40 steps of a stirred tank (a Taylor-Green field in 0.2 m of water between walls: the

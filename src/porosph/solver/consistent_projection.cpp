@@ -59,6 +59,12 @@ void wall_extrapolation(const K& k, const ConsistentInput& in, ConsistentSystem&
   });
 }
 
+/// The split's surface rows blend from p' alone (support >= kSplitFullSupport: a surface
+/// particle on the water) to the full pressure and gravity (support <= kSplitNoSupport: a
+/// particle alone in the air, which must fall), on the kernel sum of reference volumes.
+constexpr Real kSplitFullSupport = 0.45;
+constexpr Real kSplitNoSupport = 0.3;
+
 /// Row pair of G for fluid particle i: coefficient vectors per unknown and the affine part.
 struct GradientRow {
   std::vector<std::pair<std::int32_t, VecD>> terms;
@@ -110,6 +116,16 @@ void gradient_row(const K& k, const ConsistentInput& in, const ConsistentSystem&
       row.constant += (*in.dirichlet)[slot] * w;
     }
   };
+  // The surface rows of the split act on p = p' + p_h with the full gravity (ConsistentInput::
+  // hydrostatic): gh collects the row's sum over (p_h,j - p_h,i).
+  const bool surface_split = ps.surface[i] && in.hydrostatic != nullptr;
+  VecD gh{};
+  // Kernel sum of reference volumes: ~1 inside the water, ~0.5 at a flat surface, V_i W(0)
+  // (0.27 at h = 1.3 dx) for a particle alone.
+  Real support = ps.m[i] / (ps.n[i] * in.rho0) * k.W(0.0);
+  auto weight_of_split = [&] {
+    return std::clamp((kSplitFullSupport - support) / (kSplitFullSupport - kSplitNoSupport), 0.0, 1.0);
+  };
   if (in.symmetric) {
     // (grad p / rho)_i = sum_j m_j (p_i / rho_i^2 + p_j / rho_j^2) grad_i W_ij, reference
     // densities: its adjoint is the difference divergence (Shao & Lo 2003 / paper eq. 3-4).
@@ -120,6 +136,10 @@ void gradient_row(const K& k, const ConsistentInput& in, const ConsistentSystem&
       self += (ps.m[j] / (rho_i * rho_i)) * gW;
       const VecD c_j = (ps.m[j] / (rho_j * rho_j)) * gW;
       neighbours += c_j;
+      if (surface_split) {
+        gh += ((*in.hydrostatic)[j] - (*in.hydrostatic)[i]) * c_j;
+        support += ps.m[j] / (ps.n[j] * in.rho0) * k.W(r);
+      }
       if (ps.kind[j] == ParticleKind::fluid || in.walls_solved) {
         add(j, c_j);
         return;
@@ -135,6 +155,7 @@ void gradient_row(const K& k, const ConsistentInput& in, const ConsistentSystem&
     if (ps.surface[i] && in.dirichlet != nullptr) self = -1.0 * neighbours;
     add(i, self);
     merge_columns(row);
+    if (surface_split) row.constant += weight_of_split() * (gh - in.split_gravity / n_i);
     scale_by_porosity();
     return;
   }
@@ -144,6 +165,10 @@ void gradient_row(const K& k, const ConsistentInput& in, const ConsistentSystem&
     add_renormalisation_pair(B, V_j, F, r_ij);
     const VecD w = (V_j * F / rho_i) * r_ij;  // weight of (p_j - p_i)
     self -= w;
+    if (surface_split) {
+      gh += ((*in.hydrostatic)[j] - (*in.hydrostatic)[i]) * w;
+      support += V_j * k.W(r);
+    }
     if (ps.kind[j] == ParticleKind::fluid || in.walls_solved) {
       add(j, w);
       return;
@@ -153,11 +178,14 @@ void gradient_row(const K& k, const ConsistentInput& in, const ConsistentSystem&
   });
   add(i, self);
   merge_columns(row);
+  const Real beta = surface_split ? weight_of_split() : 0.0;
+  if (surface_split) row.constant += beta * gh;
   // Renormalise where the matrix is well conditioned (not for near-isolated particles).
   if (B.det() > 0.25) {
     for (auto& t : row.terms) t.second = B.solve(t.second);
     row.constant = B.solve(row.constant);
   }
+  if (surface_split) row.constant -= (beta / n_i) * in.split_gravity;
   scale_by_porosity();
 }
 

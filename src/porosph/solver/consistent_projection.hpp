@@ -72,6 +72,13 @@ struct ConsistentInput {
   /// the hydrostatic split (numerics.ppe.hydrostatic_split), where the unknown is the pressure
   /// less the hydrostatic field, p' = p - p_h, and p = 0 on the surface reads p' = -p_h.
   const std::vector<Real>* dirichlet = nullptr;
+  /// With the split: p_h per slot (fluid and wall) and the gravity it balances. The row of a
+  /// free-surface particle then acts on the full pressure p = p' + p_h with the full gravity,
+  /// a_i = g_s - (G p')_i - (G p_h)_i: exactly the unsplit row. A surface particle's support is
+  /// one-sided, so its discrete (G p_h)_i is not -g_s: an isolated particle (no neighbour)
+  /// would otherwise fall without gravity (docs/decisions/0007-hydrostatic-split.md).
+  const std::vector<Real>* hydrostatic = nullptr;
+  VecD split_gravity{};
 };
 
 /// Builds G, c, V and A = D S G (D = G^T V) at the current positions.

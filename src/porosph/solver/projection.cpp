@@ -385,6 +385,10 @@ void ProjectionSolver::consistent_projection(ParticleStore& ps, Real dt, StepSta
           dirichlet_[i] = -p_.hydrostatic_pressure(ps.r[i]);
       });
       in.dirichlet = &dirichlet_;
+      hydrostatic_.resize(ps.size());
+      for_each_particle(ps.size(), [&](std::size_t i) { hydrostatic_[i] = p_.hydrostatic_pressure(ps.r[i]); });
+      in.hydrostatic = &hydrostatic_;
+      in.split_gravity = p_.split_gravity();
     }
     // With no free-surface particle (closed or wall-bounded periodic channel) the pressure
     // level is free, but the symmetric gradient of a constant is not zero (G 1 != 0 wherever

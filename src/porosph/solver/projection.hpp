@@ -93,6 +93,7 @@ class ProjectionSolver {
   Eigen::VectorXd ppe_x_;
   std::vector<Real> source_;  ///< PPE right-hand side b_i per particle
   std::vector<Real> dirichlet_;  ///< p' of the free-surface particles (hydrostatic split)
+  std::vector<Real> hydrostatic_;  ///< p_h per slot (hydrostatic split)
   std::vector<VecD> u_ref_;   ///< reference velocity of the projection per slot (ppe.reference)
   PhaseTimers timers_;
   Real max_accel_ = 0;  ///< largest fluid acceleration of the last step, for the force limit

@@ -25,7 +25,7 @@
 #    exit profile), tau = 0.2 s (a particle spends ~3.8 s, 19 tau, in the zone).
 #  - turbulence: Smagorinsky SPS, Cs = 0.12 (METHOD.md §5): Re = U0 D / nu ~ 29,000.
 #  - scheme: porosph's default projection (consistent operator, divergence source, symmetric
-#    gradient) with Fickian shifting, PPE by CG + Jacobi to 1e-3 (docs/flumes.md "Discharge
+#    gradient) with Fickian shifting, PPE by AMG-PCG to 1e-3 (docs/flumes.md "Discharge
 #    drive"): of 15 schemes tried on a free-surface current over a bed wall it is the only one
 #    that ran 3 s; none is yet stable for a long run
 #    (the paper's Shao & Lo scheme blows up in the first fluid row above the bed within 2 s;
@@ -45,7 +45,7 @@ numerics:
   cfl: 0.2
   dt_max: 0.005
   pressure_gradient: symmetric
-  ppe: {operator: consistent, source: divergence, solver: cg_jacobi, tolerance: 1.0e-3}
+  ppe: {operator: consistent, source: divergence, solver: amg_pcg, tolerance: 1.0e-3}
   shifting: {enabled: true, coefficient: 2.0}
 fluid:
   - box: {min: [0, 0], max: [6.0, 0.22]}

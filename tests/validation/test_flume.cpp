@@ -47,8 +47,8 @@ constexpr const char* kFlumeNumerics =
     "ppe: {operator: consistent, source: divergence, reference: inflow, tolerance: 1.0e-6}";
 // The scheme of the shipped flume cases (cases/chan2007_n0349.yaml, docs/flumes.md "Scheme"):
 // the consistent projection with the symmetric gradient and shifting; the PPE here by AMG to
-// 1e-5 (the cases solve it by CG + Jacobi to 1e-3 since 2026-12-13, with the same statistics:
-// docs/flumes.md "Discharge drive").
+// 1e-5 (the cases solve it to 1e-3 since 2026-12-13, with the same statistics: docs/flumes.md
+// "Discharge drive").
 constexpr const char* kShippedNumerics =
     "pressure_gradient: symmetric, "
     "ppe: {operator: consistent, source: divergence, solver: amg_pcg, tolerance: 1.0e-5}, "

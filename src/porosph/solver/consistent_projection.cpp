@@ -124,7 +124,8 @@ void gradient_row(const K& k, const ConsistentInput& in, const ConsistentSystem&
   // (0.27 at h = 1.3 dx) for a particle alone.
   Real support = ps.m[i] / (ps.n[i] * in.rho0) * k.W(0.0);
   auto weight_of_split = [&] {
-    return std::clamp((kSplitFullSupport - support) / (kSplitFullSupport - kSplitNoSupport), 0.0, 1.0);
+    const Real blend = (kSplitFullSupport - support) / (kSplitFullSupport - kSplitNoSupport);
+    return std::clamp(blend, 0.0, 1.0);
   };
   if (in.symmetric) {
     // (grad p / rho)_i = sum_j m_j (p_i / rho_i^2 + p_j / rho_j^2) grad_i W_ij, reference

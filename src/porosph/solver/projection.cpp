@@ -386,7 +386,8 @@ void ProjectionSolver::consistent_projection(ParticleStore& ps, Real dt, StepSta
       });
       in.dirichlet = &dirichlet_;
       hydrostatic_.resize(ps.size());
-      for_each_particle(ps.size(), [&](std::size_t i) { hydrostatic_[i] = p_.hydrostatic_pressure(ps.r[i]); });
+      for_each_particle(ps.size(),
+                        [&](std::size_t i) { hydrostatic_[i] = p_.hydrostatic_pressure(ps.r[i]); });
       in.hydrostatic = &hydrostatic_;
       in.split_gravity = p_.split_gravity();
     }

@@ -1,15 +1,22 @@
 # Dam break through a porous crushed-rock dam: Liu, Lin, Chang & Sakakiyama (1999) / Lin (1998),
 # set-up as in ../shared/validation/porous_dambreak_liu1999/README.md (the olaFlow CR35 case):
 # tank 0.89 m long, reservoir x < 0.29 m 0.35 m deep, 0.025 m of water downstream, porous dam
-# 0.30 <= x <= 0.59 m over the full height, d50 = 0.0159 m, n = 0.49 (Kp, Cf from the wu2020
-# closure, METHOD.md §2). Measured free surfaces at t = 0.35, 0.75, 1.15, 1.55, 1.95 s.
-# Coarse (dx = 5 mm, 4,534 fluid particles). NOT yet validated: the run stops at t = 0.70 s
-# ("density out of the sane band": particles piling up where the water leaves the rock next to
-# the bed; docs/porous.md §10, docs/validation.md). Numerics: the paper's symmetric gradient with
-# particle shifting, the scheme that ran furthest (the renormalised gradient stops at 0.042 s,
-# without shifting at 0.046 s). ~0.3 s per step with cg_jacobi on a loaded 2-core machine (amg_pcg
-# was slower here). Compare with `make validate` (tools/validate.py, porous_dambreak_liu1999).
-# The zone reaches into the bed so that the bed is no porous/clear interface.
+# 0.30 <= x <= 0.59 m over the full height, d50 = 0.0159 m, n = 0.49. Measured free surfaces at
+# t = 0.35, 0.75, 1.15, 1.55, 1.95 s; compare with `make validate` (tools/validate.py,
+# porous_dambreak_liu1999).
+#
+# Resistance: the van Gent / Engelund closure with the coefficients of the olaFlow CR35 case
+# (alpha = 50, beta = 2.0, a calibration of that model, not a measurement; the KC factor is 1
+# for a flow that does not oscillate), i.e. nu/Kp = 0.44 1/s and Cf/sqrt(Kp) = 545 1/m. The
+# paper's eq. 12 (closure wu2020) gives 6.5 1/s and 1687 1/m for this rock, three times the
+# quadratic resistance, and a dam that drains too slowly: cases/porous_dambreak_liu1999_wu2020.yaml
+# and docs/decisions/0009-liu-dam-break-closure.md.
+#
+# Coarse: dx = 5 mm, 4,534 fluid particles, ~3 min on one core; the fine run is
+# cases/porous_dambreak_liu1999_fine.yaml (dx = 2.5 mm). Numerics: the paper's symmetric
+# gradient with particle shifting (the renormalised gradient stops at 0.042 s, no shifting at
+# 0.046 s; docs/porous.md §10). The zone reaches into the bed so that the bed is no porous/clear
+# interface.
 name: porous_dambreak_liu1999
 domain: {min: [-0.03, -0.03], max: [0.92, 0.62]}
 physics: {gravity: [0, -9.81], density: 1000, viscosity: 1.0e-6}
@@ -27,5 +34,8 @@ porous:
   - box: {min: [0.30, -0.03], max: [0.59, 0.62]}
     porosity: 0.49
     d50: 0.0159
+    closure: engelund
+    alpha: 50
+    beta: 2.0
 output: {directory: output/porous_dambreak_liu1999, interval: 0.05}
 time: {end: 2.0}

@@ -101,8 +101,10 @@ def post_dambreak(case, run_dir, case_dir):
 
 
 def post_porous_dambreak(case, run_dir, case_dir):
-    """Free surface vs Liu et al. (1999): RMS of eta per measurement time, target 10 % of h0."""
+    """Free surface vs Liu et al. (1999): RMS of eta per measurement time, target 10 % of h0
+    (reported against the target without judging it when the case's option "judged" is False)."""
     target = case.options.get("max_rms_over_h0", 0.10)
+    judged = case.options.get("judged", True)
     result = porous_dambreak.analyse(run_dir)
     print(porous_dambreak.format_table(result))
     png = case_dir / f"{case.name}.png"
@@ -115,10 +117,11 @@ def post_porous_dambreak(case, run_dir, case_dir):
         metrics.append(Metric(f"RMS eta error / h0 at t = {c.t:.2f} s ({len(c.x)} pts)",
                               f"{_pct(rel)} (outside the dam "
                               f"{_pct(c.rms_outside_dam / porous_dambreak.RESERVOIR_DEPTH)})",
-                              f"< {_pct(target)}", rel < target))
+                              f"< {_pct(target)}" if judged else f"(< {_pct(target)}, not judged)",
+                              (rel < target) if judged else None))
     for t in result.missing:
         metrics.append(Metric(f"RMS eta error / h0 at t = {t:.2f} s", "not covered by the run",
-                              f"< {_pct(target)}", False))
+                              f"< {_pct(target)}", False if judged else None))
     return PostResult(metrics, [png], [csv_path])
 
 
@@ -135,6 +138,19 @@ CASES = [
         "Porous dam break (Liu et al. 1999, crushed rock n = 0.49, d50 = 15.9 mm): free surface "
         "at t = 0.35 ... 1.95 s, RMS per time vs the measurements",
         {"max_rms_over_h0": 0.10},
+    ),
+    ValidationCase(
+        "porous_dambreak_liu1999_fine", "cases/porous_dambreak_liu1999_fine.yaml",
+        post_porous_dambreak,
+        "The same at dx = 2.5 mm (18,000 fluid particles): the finest resolution run",
+        {"max_rms_over_h0": 0.10},
+    ),
+    ValidationCase(
+        "porous_dambreak_liu1999_wu2020", "cases/porous_dambreak_liu1999_wu2020.yaml",
+        post_porous_dambreak,
+        "The same rock with the paper's closure (Wu et al. 2020 eq. 12): reported, not judged "
+        "(docs/decisions/0009-liu-dam-break-closure.md)",
+        {"max_rms_over_h0": 0.10, "judged": False},
     ),
     # Future entries, each with its own post function, e.g.:
     # ValidationCase("dambreak_porous", "cases/dambreak_porous.yaml", post_dambreak_porous, ...),
@@ -244,6 +260,8 @@ def run_case(case, args, index, count):
     else:
         outcome.post_error = f"{run_dir}/particles.pvd missing"
     verdict = "PASS" if outcome.passed else "FAIL"
+    if outcome.passed and not any(m.passed is not None for m in outcome.post.metrics):
+        verdict = "RAN (reported, nothing judged)"
     print(f"  [{case.name}] {verdict} ({time.monotonic() - args.start:.0f} s total elapsed)",
           flush=True)
     return outcome

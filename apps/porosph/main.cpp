@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstdio>
 #include <exception>
 
@@ -25,6 +26,15 @@ int check_case(const std::string& file) {
              file, spec.name, ps.count(porosph::ParticleKind::fluid),
              ps.count(porosph::ParticleKind::wall), spec.numerics.dx,
              spec.numerics.dx * spec.numerics.h_over_dx, spec.time.end);
+  // The resistance each zone's closure gives, per unit superficial velocity q (METHOD.md §2):
+  // -(1/rho) grad p = (nu / Kp) q + (Cf / sqrt(Kp)) |q| q in the steady state.
+  for (std::size_t k = 0; k < spec.porous.size(); ++k) {
+    const porosph::PorousZone z = porosph::zone_parameters(spec.porous[k]);
+    if (z.porosity >= 1.0) continue;
+    fmt::print("  porous zone {}: n = {}, Kp = {:.4g} m^2, Cf = {:.4g}; nu/Kp = {:.4g} 1/s, "
+               "Cf/sqrt(Kp) = {:.4g} 1/m\n",
+               k, z.porosity, z.kp, z.cf, spec.physics.viscosity / z.kp, z.cf / std::sqrt(z.kp));
+  }
   return 0;
 }
 

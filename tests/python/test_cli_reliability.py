@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """The reliability guarantees of docs/reliability.md through the command line: exit codes,
-messages, the files a failed or interrupted run leaves, and resume after SIGINT.
+messages, the files a failed or interrupted run leaves, and resume after SIGINT; and the
+resistance of each porous zone that `porosph check` reports.
 
 Usage (as ctest runs it): test_cli_reliability.py <porosph-binary> <scratch-dir>
 Exits 0 on success, 1 with the failed check's message.
@@ -206,6 +207,40 @@ def test_resume_refusals(cli):
     return "resume refuses another case, --overwrite, corrupt checkpoints (exit 2)"
 
 
+def test_check_prints_zone_resistance(cli):
+    """`porosph check` prints each zone's resistance per unit superficial velocity: for the
+    engelund closure nu/Kp = alpha (1-n)^2 nu / (n^3 d50^2), Cf/sqrt(Kp) = beta (1-n) / (n^3 d50)
+    (van Gent 1995), computed here by hand; zones of porosity 1 print nothing."""
+    n, d50, alpha, beta, nu = 0.49, 0.0159, 50.0, 2.0, 1.0e-6
+    text = TANK.replace("time: {end: 0.004}", f"""time: {{end: 0.004}}
+porous:
+  - box: {{min: [0.02, 0], max: [0.06, 0.05]}}
+    porosity: {n}
+    d50: {d50}
+    closure: engelund
+    alpha: {alpha}
+    beta: {beta}
+  - box: {{min: [0.07, 0], max: [0.09, 0.05]}}
+    porosity: 1.0
+    d50: {d50}
+""")
+    f = cli.case("check_zone", text)
+    p = subprocess.run([cli.porosph, "check", str(f)], cwd=cli.scratch, capture_output=True,
+                       text=True, timeout=60)
+    check(p.returncode == 0, f"porosph check: exit {p.returncode}\n{p.stderr}")
+    lines = re.findall(r"porous zone (\d+): n = ([0-9.]+), .*nu/Kp = ([0-9.e+-]+) 1/s, "
+                       r"Cf/sqrt\(Kp\) = ([0-9.e+-]+) 1/m", p.stdout)
+    check(len(lines) == 1 and lines[0][0] == "0", f"porosph check: zone lines {lines}\n{p.stdout}")
+    linear = alpha * (1 - n) ** 2 * nu / (n ** 3 * d50 ** 2)
+    quadratic = beta * (1 - n) / (n ** 3 * d50)
+    got_linear, got_quadratic = float(lines[0][2]), float(lines[0][3])
+    check(abs(got_linear / linear - 1) < 1e-3 and abs(got_quadratic / quadratic - 1) < 1e-3,
+          f"porosph check: nu/Kp {got_linear} (want {linear:.4g}), Cf/sqrt(Kp) {got_quadratic} "
+          f"(want {quadratic:.4g})")
+    return (f"check prints the zone resistance: nu/Kp {got_linear} 1/s, Cf/sqrt(Kp) "
+            f"{got_quadratic} 1/m (by hand {linear:.4g}, {quadratic:.4g})")
+
+
 def main(argv):
     if len(argv) != 3:
         print(__doc__, file=sys.stderr)
@@ -215,7 +250,8 @@ def main(argv):
     scratch.mkdir(parents=True)
     cli = Cli(pathlib.Path(argv[1]).resolve(), scratch)
     lines = [t(cli) for t in (test_existing_output_is_not_overwritten, test_unwritable_output,
-                              test_instabilities, test_sigint_then_resume, test_resume_refusals)]
+                              test_instabilities, test_sigint_then_resume, test_resume_refusals,
+                              test_check_prints_zone_resistance)]
     print("cli_reliability: OK\n" + "\n".join(lines))
     return 0
 

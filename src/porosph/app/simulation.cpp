@@ -34,6 +34,8 @@ PorousOutline outline_of(const Shape& s) {
   return PorousOutline{std::get<PolygonShape>(s).vertices};
 }
 
+}  // namespace
+
 PorousZone zone_parameters(const PorousZoneSpec& z) {
   PorousZone out;
   switch (z.closure) {
@@ -50,6 +52,8 @@ PorousZone zone_parameters(const PorousZoneSpec& z) {
   out.outline = outline_of(z.shape);
   return out;
 }
+
+namespace {
 
 PorosityFieldParams porosity_field_of(const CaseSpec& spec) {
   // The interface layer is two particle spacings wide, centred on the zone boundary (METHOD.md

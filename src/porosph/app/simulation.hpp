@@ -51,6 +51,10 @@ class Simulation {
 /// The numerical parameters of a case.
 [[nodiscard]] SolverParams solver_params_from_case(const CaseSpec& spec);
 
+/// The resistance parameters and outline of a porous zone of the case file, Kp and Cf from its
+/// closure (physics/porous.hpp).
+[[nodiscard]] PorousZone zone_parameters(const PorousZoneSpec& z);
+
 /// The particles of a case at t = 0. Throws InputError as Simulation does.
 [[nodiscard]] ParticleStore particles_from_case(const CaseSpec& spec);
 

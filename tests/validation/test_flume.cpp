@@ -572,7 +572,9 @@ TEST(flume, PorousBlockCurrentKeepsVolumeAndInflow) {
 
 // DISABLED (2026-12-13): the interface band of the same run is depleted. Its 1 s means fall
 // 13.7 % below the integral of n / dx^2 (36.1 particles; per step 22.5 %), mostly in the layer
-// over the block top (docs/flumes.md "Discharge drive"). Issue 3 asks for 10 %.
+// in the porous half of the ramp over the block top (docs/flumes.md "The interface band of the
+// block channel": six variants of the numerics, the surface particles the density test misses).
+// Issue 3 asks for 10 %.
 // Run it with: test_flume --gtest_also_run_disabled_tests --gtest_filter='flume.*Porous*'
 TEST(flume, DISABLED_PorousBlockKeepsInterfaceNumberDensity) {
   const BlockRun& r = porous_block_run();

@@ -139,12 +139,17 @@ void copy_vector(const Eigen::VectorXd& v, IJVector& ij) {
 /// (docs/performance.md): 91 PCG iterations a step against 142 with 1 sweep of plain hybrid
 /// symmetric Gauss-Seidel, and less time; strong thresholds 0.5 / 0.8, classical coarsening and
 /// interpolation, or no truncation did not help. The Shao & Lo operator needs 4 iterations
-/// with either.
+/// with either. Aggressive coarsening on the first level (2026-12-13): the hierarchy's setup
+/// dominates a solve of a few iterations; on the 4 m x 3 m dam break (Shao & Lo, 23k unknowns,
+/// first 0.1 s) the solve phase falls from 5.2-6.5 s to 4.1-4.5 s at 6 iterations instead of 3,
+/// and on the porous block channel (consistent, 1 s) from 19.6-19.8 s to 15.0-16.1 s at the same
+/// 73 iterations (docs/performance.md).
 void configure_amg(HYPRE_Solver s, bool singular) {
   HYPRE_BoomerAMGSetPrintLevel(s, 0);
   HYPRE_BoomerAMGSetCoarsenType(s, 10);  // HMIS
   HYPRE_BoomerAMGSetInterpType(s, 6);    // extended+i
   HYPRE_BoomerAMGSetPMaxElmts(s, 4);
+  HYPRE_BoomerAMGSetAggNumLevels(s, 1);  // aggressive coarsening on the first level
   HYPRE_BoomerAMGSetStrongThreshold(s, 0.25);
   HYPRE_BoomerAMGSetRelaxType(s, 8);  // l1-scaled hybrid symmetric Gauss-Seidel
   HYPRE_BoomerAMGSetNumSweeps(s, 2);

@@ -562,7 +562,8 @@ const BlockRun& porous_block_run() {
 
 TEST(flume, PorousBlockCurrentKeepsVolumeAndInflow) {
   // Issue 3 item 4 (volume) and issue 4 item 1 (the inflow held within 2 %). Measured
-  // 2026-12-13: volume 0.43 %, the inflow's 1 s means within 1.31 % of U0, mean 0.1298 m/s.
+  // 2026-12-13 (a85f6e3, AMG with aggressive coarsening): volume 0.42 %, the inflow's 1 s means
+  // within 0.67 % of U0, mean 0.1299 m/s (before it: 0.43 %, 1.31 %, 0.1298 m/s).
   const BlockRun& r = porous_block_run();
   EXPECT_LT(r.worst_volume, 0.005);
   EXPECT_EQ(r.inflow_windows, 7);
@@ -571,9 +572,10 @@ TEST(flume, PorousBlockCurrentKeepsVolumeAndInflow) {
 }
 
 // DISABLED (2026-12-13): the interface band of the same run is depleted. Its 1 s means fall
-// 13.7 % below the integral of n / dx^2 (36.1 particles; per step 22.5 %), mostly in the layer
-// in the porous half of the ramp over the block top (docs/flumes.md "The interface band of the
-// block channel": six variants of the numerics, the surface particles the density test misses).
+// 11.2 % below the integral of n / dx^2 (36.1 particles; per step 22.5 %; 13.7 % before
+// a85f6e3), mostly in the porous half of the ramp over the block top (docs/flumes.md "The
+// interface band of the block channel": six variants of the numerics, the surface particles the
+// density test misses).
 // Issue 3 asks for 10 %.
 // Run it with: test_flume --gtest_also_run_disabled_tests --gtest_filter='flume.*Porous*'
 TEST(flume, DISABLED_PorousBlockKeepsInterfaceNumberDensity) {

@@ -5,7 +5,11 @@
 // covers all five times, and the fine case). eta as in tools/porosph_post/porous_dambreak.py: at
 // each measured x the highest fluid particle within dx in x, plus half its vertical spacing
 // dx / sqrt(n) / 2; particles with no fluid neighbour within 2 dx are ignored; 0 where no
-// particle is within dx.
+// particle is within dx. The summation volume stays within 0.2 % of its value after the first
+// step (the first row of timeseries.csv). The shipped numerics mix 10 % of the density-invariant
+// term into the PPE source (-0.04 % and -0.01 % here); with the velocity divergence alone the
+// same run drifts by -0.33 % at 0.35 s and -0.41 % at 0.75 s, and the fine case by -7.5 % at
+// 2 s (measured 2026-12-13, docs/validation.md).
 
 #include <gtest/gtest.h>
 
@@ -62,6 +66,10 @@ TEST_F(PorousDamBreak, FreeSurfaceAgainstLiu1999) {
   CaseSpec spec = load_case(std::string(POROSPH_SOURCE_DIR) + "/cases/porous_dambreak_liu1999.yaml");
   const Real dx = spec.numerics.dx;
   Simulation sim(spec);
+  // The reference volume after the first step, the first row of timeseries.csv: at t = 0 the
+  // densities are the reference n rho0, not yet kernel sums.
+  sim.step(0.35);
+  const Real volume0 = sim.totals().volume;
   for (const Real t : {0.35, 0.75}) {
     const auto ref = test::read_csv(test::shared_path(fmt::format(
         "validation/porous_dambreak_liu1999/liu1999_crushed_rock_free_surface_t{:.2f}s.csv", t)));
@@ -77,6 +85,9 @@ TEST_F(PorousDamBreak, FreeSurfaceAgainstLiu1999) {
     fmt::print("Liu 1999 dam break, t = {} s: RMS {:.4f} m = {:.1f} % of h0 over {} points\n", t,
                rms, 100 * rms / kReservoirDepth, ref.size());
     EXPECT_LT(rms, 0.10 * kReservoirDepth) << "t = " << t;
+    const Real drift = sim.totals().volume / volume0 - 1;
+    fmt::print("  summation volume {:+.3f} % of its start\n", 100 * drift);
+    EXPECT_LT(std::abs(drift), 0.002) << "t = " << t;
   }
 }
 

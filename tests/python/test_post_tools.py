@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""Self-contained check of the Python post-processing (tools/porosph_post, tools/plot_dambreak.py).
+"""Self-contained check of the Python post-processing (tools/porosph_post, tools/plot_dambreak.py,
+tools/interface_band.py).
 
 Writes a tiny synthetic porosph output folder with vtk (particles.pvd, three .vtp snapshots whose
 dam-break front is known: z = 0.2, 0.3, 0.4 m, plus an isolated droplet ahead of the front and a
@@ -240,6 +241,38 @@ class PostToolsTest(unittest.TestCase):
         for name in ("dambreak_front.png", "dambreak_errors.csv"):
             path = self.out / name
             self.assertTrue(path.is_file() and path.stat().st_size > 0, f"{path} missing or empty")
+
+    def test_interface_band(self):
+        """tools/interface_band.py: the porosity ramp, the band's expected counts (clear water: the
+        band's area / dx^2) and the counts of a dx lattice, whose every window mean is exact."""
+        import interface_band as ib
+
+        x0, x1, top, dx, n_w = 0.1, 0.2, 0.05, 0.01, 0.5
+        n = ib.porosity(np.array([0.15, 0.1, 0.1 - dx, 0.15]), np.array([0.0, 0.02, 0.02, 0.05]),
+                        x0, x1, top, n_w, dx)
+        np.testing.assert_allclose(n, [n_w, 0.75, 1.0, 0.75], atol=1e-12)
+        # The band of a block on the bed, from a dx lattice: 12 x 6 columns and rows minus the
+        # core's 8 x 4 = 40 particles, the band's area (0.12 x 0.06 - 0.08 x 0.04) / dx^2.
+        xy = lattice(0.3, dx, 0.1)
+        counts = {k: int(m.sum()) for k, m in ib.masks(xy[:, 0], xy[:, 1], x0, x1, top, dx).items()}
+        self.assertEqual(counts["all"], 40)
+        self.assertEqual(counts["up"] + counts["down"] + counts["top"], 40)
+        self.assertEqual(counts["top_in"] + counts["top_out"], counts["top"])
+        out = self.tmp / "band"
+        (out / "vtk").mkdir(parents=True)
+        for k, t in enumerate((0.0, 0.5, 1.0, 1.5)):
+            write_vtp(out / f"vtk/fluid_{k:06d}.vtp", xy, [0] * len(xy))
+        (out / "particles.pvd").write_text(
+            '<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n<Collection>\n'
+            + "\n".join(f'<DataSet timestep="{t!r}" group="" part="0" file="vtk/fluid_{k:06d}.vtp"/>'
+                        for k, t in enumerate((0.0, 0.5, 1.0, 1.5)))
+            + "\n</Collection>\n</VTKFile>\n")
+        proc = subprocess.run([sys.executable, str(REPO_ROOT / "tools" / "interface_band.py"),
+                               str(out), "--block", str(x0), str(x1), str(top), "--n", "1.0",
+                               "--dx", str(dx)], capture_output=True, text=True)
+        self.assertEqual(proc.returncode, 0, proc.stderr)
+        self.assertIn("all 40.00", proc.stdout)
+        self.assertIn("largest deviation of a window mean of the whole band: 0.0 %", proc.stdout)
 
 
 if __name__ == "__main__":

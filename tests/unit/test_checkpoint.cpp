@@ -227,22 +227,41 @@ void expect_same_output(const fs::path& a, const fs::path& b) {
         << e.path();
 }
 
-TEST_F(Checkpoints, RunResumeContinuesTheSeriesWithoutGapOrDuplicate) {
-  const CaseSpec spec = test::case_from_yaml(kTank);
-  const fs::path root = scratch("run");
+/// The whole run in root/straight, and in root/split half of it (t = 0.01 is an output time,
+/// so both runs take the same steps) and then the rest resumed; the two must be the same bytes.
+/// Returns the straight run.
+RunResult expect_split_run_repeats_straight(const CaseSpec& spec, const fs::path& root) {
   const RunResult straight = run_case(spec, test::quiet_run(root / "straight"));
   EXPECT_FALSE(straight.interrupted);
-
-  // Half the run (t = 0.01 is an output time, so both runs take the same steps), then resume.
   RunOptions half = test::quiet_run(root / "split");
   half.end_time = 0.01;
   run_case(spec, half);
   const RunResult rest = run_case(spec, resume_run(root / "split", spec.time.end));
   EXPECT_EQ(rest.steps, straight.steps);
   expect_same_output(root / "straight", root / "split");
+  return straight;
+}
+
+TEST_F(Checkpoints, RunResumeContinuesTheSeriesWithoutGapOrDuplicate) {
+  const fs::path root = scratch("run");
+  const RunResult straight = expect_split_run_repeats_straight(test::case_from_yaml(kTank), root);
   const auto rows = test::read_csv((root / "split" / "timeseries.csv").string());
   ASSERT_EQ(rows.size(), static_cast<std::size_t>(straight.steps));
   for (std::size_t k = 0; k < rows.size(); ++k) EXPECT_EQ(rows[k][2], static_cast<double>(k + 1));
+}
+
+/// The same with the Shao & Lo operator and hypre AMG, whose hierarchy is kept over steps
+/// (AmgHierarchy): the run renews it at each checkpoint, as a resume does, so the resumed run
+/// still repeats the uninterrupted one bit for bit.
+TEST_F(Checkpoints, RunResumeWithAKeptAmgHierarchyIsBitwise) {
+  std::string yaml = kTank;
+  const std::string plain = "numerics: {dx: 0.01}";
+  ASSERT_NE(yaml.find(plain), std::string::npos);
+  yaml.replace(yaml.find(plain), plain.size(),
+               "numerics: {dx: 0.01, ppe: {operator: shao_lo, solver: amg_pcg}}");
+  const CaseSpec spec = test::case_from_yaml(yaml);
+  ASSERT_EQ(spec.numerics.ppe.solver, PpeSolverKind::amg_pcg);
+  expect_split_run_repeats_straight(spec, scratch("run_amg"));
 }
 
 TEST_F(Checkpoints, ResumeFallsBackToThePreviousCheckpointWhenTheNewestIsCorrupt) {

@@ -310,5 +310,86 @@ TEST(ConsistentAssembly, RowByRowProductEqualsSparseProducts) {
   EXPECT_LT((rhs - rhs_ref).norm(), 1e-13 * rhs_ref.norm());
 }
 
+
+/// The Shao & Lo system of lattice L (neighbour list at its current positions) with source b.
+PpeSystem shao_lo_system(const Lattice& L, Real h, Real b) {
+  CellGrid grid(L.per, 2 * h);
+  NeighborList nl;
+  nl.build(grid, L.per, L.ps.r, 2 * h);
+  const PairContext ctx{nl, L.per, L.ps.r, 2 * h};
+  const Kernel kernel = CubicSpline(h);
+  PpeSystem sys;
+  assemble_ppe_system(
+      PpeAssembly{L.ps, ctx, kernel, 0.01 * h * h, std::vector<Real>(L.ps.size(), b)}, sys);
+  return sys;
+}
+
+std::vector<std::int64_t> ids_of_rows(const Lattice& L, const PpeSystem& sys) {
+  std::vector<std::int64_t> ids;
+  for (const std::size_t i : sys.particle_of_row) ids.push_back(L.ps.id[i]);
+  return ids;
+}
+
+/// A hierarchy kept from one system to the next (AmgHierarchy): on a later system whose
+/// particles have moved, been re-sorted (rows in another order) and partly become Dirichlet
+/// particles, the solve reuses it (no new set-up) and still meets the tolerance on the true
+/// residual, with the same solution as a fresh solve to within what the tolerance allows;
+/// reset_hierarchy() makes the next solve set up afresh.
+TEST(PpeAmg, KeptHierarchyServesAMovedReorderedSystem) {
+  const Real dx = 0.02, h = 1.3 * dx, rho0 = 1000.0, tol = 1e-8;
+  auto p_exact = [](const VecD& x) { return 1000.0 * (1.0 + x[0] * x[0] + 0.5 * x[1]); };
+  Lattice L = make_lattice(dx, 3, rho0, p_exact);
+  PpeSolver kept(PpeSolverKind::amg_pcg, tol, 5000);
+
+  PpeSystem s0 = shao_lo_system(L, h, 2.0);
+  const std::vector<std::int64_t> ids0 = ids_of_rows(L, s0);
+  Eigen::VectorXd x0;
+  const PpeResult r0 = kept.solve(s0, x0, &ids0);
+  ASSERT_TRUE(r0.converged);
+  EXPECT_EQ(kept.amg_setups(), 1);
+
+  // Move every particle by up to 0.1 dx (a smooth, deterministic field), flag a column of
+  // interior particles as surface, and reverse the store's order.
+  for (std::size_t i = 0; i < L.ps.size(); ++i) {
+    const VecD& x = L.ps.r[i];
+    L.ps.r[i] += 0.1 * dx * VecD{{std::sin(7.0 * x[1]), std::cos(5.0 * x[0])}};
+    if (std::abs(x[0] - 0.51) < 0.5 * dx) L.ps.surface[i] = 1;
+  }
+  std::vector<std::size_t> order(L.ps.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = order.size() - 1 - k;
+  L.ps.permute(order);
+  PpeSystem s1 = shao_lo_system(L, h, 3.0);
+  ASSERT_LT(s1.A.rows(), s0.A.rows());
+  const std::vector<std::int64_t> ids1 = ids_of_rows(L, s1);
+  ASSERT_NE(ids1.front(), ids0.front());
+
+  Eigen::VectorXd x_kept = Eigen::VectorXd::Zero(s1.A.rows());
+  const Eigen::VectorXd b1 = s1.rhs;
+  const PpeResult r1 = kept.solve(s1, x_kept, &ids1);
+  ASSERT_TRUE(r1.converged);
+  EXPECT_EQ(kept.amg_setups(), 1) << "the kept hierarchy was not reused";
+  EXPECT_LE((b1 - s1.A * x_kept).norm(), 1.01 * tol * b1.norm());
+
+  Eigen::VectorXd x_fresh = Eigen::VectorXd::Zero(s1.A.rows());
+  PpeSystem s1_copy = s1;
+  s1_copy.rhs = b1;
+  ASSERT_TRUE(PpeSolver(PpeSolverKind::amg_pcg, tol, 5000).solve(s1_copy, x_fresh).converged);
+  EXPECT_LE((s1.A * (x_kept - x_fresh)).norm(), 2.02 * tol * b1.norm());
+
+  // The renewal rule: a solve that needed more than twice the fresh count (+2) renews.
+  const bool renew = r1.iterations > 2 * r0.iterations + 2;
+  Eigen::VectorXd x2 = x_kept;
+  s1.rhs = 1.5 * b1;
+  ASSERT_TRUE(kept.solve(s1, x2, &ids1).converged);
+  EXPECT_EQ(kept.amg_setups(), renew ? 2 : 1);
+
+  kept.reset_hierarchy();
+  const long before = kept.amg_setups();
+  s1.rhs = b1;
+  ASSERT_TRUE(kept.solve(s1, x2, &ids1).converged);
+  EXPECT_EQ(kept.amg_setups(), before + 1);
+  EXPECT_EQ(kept.amg_solves(), 4);
+}
+
 }  // namespace
 }  // namespace porosph

@@ -409,6 +409,7 @@ RunResult run_case(const CaseSpec& spec_in, const RunOptions& opt) {
     if (probes) probes->flush();
     if (grid) grid->save_state(sim.time());
     save_checkpoint(dir, make_checkpoint());
+    sim.solver().reset_solver_state();  // as a resume from this checkpoint will
     checkpoint_step = sim.steps();
   };
 
@@ -442,6 +443,11 @@ RunResult run_case(const CaseSpec& spec_in, const RunOptions& opt) {
         if (grid) grid_snapshot();
         series->flush();
         next_out += interval;
+        // The solver's state kept over steps (neighbour list, AMG hierarchy) is renewed at each
+        // output time, as at a checkpoint: a run resumed from a checkpoint written at an output
+        // or checkpoint time (the end of a run cut there) repeats the uninterrupted run bit for
+        // bit.
+        sim.solver().reset_solver_state();
       }
       if ((probes || grid) && sim.time() >= next_probe - 1e-9 * pr_interval) {
         ScopedPhase timer(sim.solver().timers(), Phase::output);

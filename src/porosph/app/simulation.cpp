@@ -358,6 +358,7 @@ void Simulation::restore(ParticleStore ps, Real time, std::int64_t steps, Real m
   steps_ = steps;
   solver_.set_max_accel(max_accel);
   solver_.set_drive(drive);
+  solver_.reset_solver_state();
 }
 
 FluidTotals Simulation::totals() const {

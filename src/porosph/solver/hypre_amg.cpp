@@ -3,6 +3,7 @@
 #include <HYPRE.h>
 #include <HYPRE_krylov.h>
 #include <HYPRE_parcsr_ls.h>
+#include <_hypre_parcsr_mv.h>  // hypre_ParVectorLocalVector / hypre_VectorData: a vector's values
 #include <mpi.h>
 
 #include <algorithm>
@@ -144,7 +145,14 @@ void copy_vector(const Eigen::VectorXd& v, IJVector& ij) {
 /// first 0.1 s) the solve phase falls from 5.2-6.5 s to 4.1-4.5 s at 6 iterations instead of 3,
 /// and on the porous block channel (consistent, 1 s) from 19.6-19.8 s to 15.0-16.1 s at the same
 /// 73 iterations (docs/performance.md).
-void configure_amg(HYPRE_Solver s, bool singular) {
+///
+/// The light cycle (AmgOptions::light_cycle, the kept-hierarchy solves of the Shao & Lo
+/// system): one forward Gauss-Seidel sweep on the way down and one backward sweep on the way up
+/// (l1 variants, relax types 13 / 14), which keeps the V-cycle symmetric at half the smoothing
+/// work. On the 4 m x 3 m dam break (first 0.1 s, Shao & Lo) the solve phase took 2.1 s against
+/// 3.8 s with the two symmetric sweeps, at 13.7 iterations a step against 11.2; on the consistent
+/// operator (Chan flume, first 0.3 s) it took 18.4 s against 11.7 s, so that keeps the default.
+void configure_amg(HYPRE_Solver s, bool singular, bool light_cycle = false) {
   HYPRE_BoomerAMGSetPrintLevel(s, 0);
   HYPRE_BoomerAMGSetCoarsenType(s, 10);  // HMIS
   HYPRE_BoomerAMGSetInterpType(s, 6);    // extended+i
@@ -153,6 +161,11 @@ void configure_amg(HYPRE_Solver s, bool singular) {
   HYPRE_BoomerAMGSetStrongThreshold(s, 0.25);
   HYPRE_BoomerAMGSetRelaxType(s, 8);  // l1-scaled hybrid symmetric Gauss-Seidel
   HYPRE_BoomerAMGSetNumSweeps(s, 2);
+  if (light_cycle) {
+    HYPRE_BoomerAMGSetNumSweeps(s, 1);
+    HYPRE_BoomerAMGSetCycleRelaxType(s, 13, 1);  // down: l1 forward Gauss-Seidel
+    HYPRE_BoomerAMGSetCycleRelaxType(s, 14, 2);  // up: l1 backward Gauss-Seidel
+  }
   HYPRE_BoomerAMGSetMaxIter(s, 1);
   HYPRE_BoomerAMGSetTol(s, 0.0);
   if (singular) {
@@ -286,6 +299,223 @@ AmgResult solve_boomeramg(const Eigen::SparseMatrix<double, Eigen::RowMajor>& A_
     res.converged = std::isfinite(res.residual) && x.allFinite() && res.residual <= opt.tolerance;
   }
   res.solve_seconds = seconds_since(t1);
+  return res;
+}
+
+
+// ---- A hierarchy kept over steps (AmgHierarchy) ----------------------------------------------
+
+struct AmgHierarchy::Impl {
+  IJMatrix A;  ///< the matrix the hierarchy was set up for (BoomerAMGSolve reads its level 0)
+  IJVector f, u;  ///< right-hand side and solution of one V-cycle, in that matrix's rows
+  Amg amg;
+  HYPRE_ParCSRMatrix pA = nullptr;
+  HYPRE_ParVector pf = nullptr, pu = nullptr;
+  double* f_data = nullptr;
+  double* u_data = nullptr;
+  int rows = 0;
+  std::vector<std::int32_t> row_of_id;  ///< particle id -> row of that matrix, -1 if none
+  int fresh_iterations = -1;  ///< iterations of the solve right after the set-up
+  int age = 0;                ///< solves with this hierarchy so far
+  bool renew = false;         ///< the next solve sets up a fresh one
+};
+
+AmgHierarchy::AmgHierarchy() = default;
+AmgHierarchy::~AmgHierarchy() = default;
+AmgHierarchy::AmgHierarchy(AmgHierarchy&&) noexcept = default;
+AmgHierarchy& AmgHierarchy::operator=(AmgHierarchy&&) noexcept = default;
+void AmgHierarchy::reset() { impl_.reset(); }
+
+namespace {
+
+using RowMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor>;
+
+/// Below this many rows the product runs on one thread (as parallel_cg.cpp).
+constexpr Eigen::Index kParallelRows = 16384;
+
+void multiply(const RowMatrix& A, const Eigen::VectorXd& p, Eigen::VectorXd& q) {
+  const int* outer = A.outerIndexPtr();
+  const int* inner = A.innerIndexPtr();
+  const double* val = A.valuePtr();
+  const Eigen::Index n = A.rows();
+#pragma omp parallel for schedule(static) if (n >= kParallelRows)
+  for (Eigen::Index i = 0; i < n; ++i) {
+    double s = 0;
+    for (int e = outer[i]; e < outer[i + 1]; ++e) s += val[e] * p[inner[e]];
+    q[i] = s;
+  }
+}
+
+/// A fresh hierarchy for A, its rows named by row_ids.
+std::unique_ptr<AmgHierarchy::Impl> set_up(const RowMatrix& A,
+                                          const std::vector<std::int64_t>& row_ids) {
+  auto h = std::make_unique<AmgHierarchy::Impl>();
+  h->rows = static_cast<int>(A.rows());
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(A.rows());
+  copy_matrix(A, h->A);
+  copy_vector(zero, h->f);
+  copy_vector(zero, h->u);
+  check(HYPRE_IJMatrixGetObject(h->A.m, reinterpret_cast<void**>(&h->pA)), "IJMatrixGetObject");
+  check(HYPRE_IJVectorGetObject(h->f.v, reinterpret_cast<void**>(&h->pf)), "IJVectorGetObject");
+  check(HYPRE_IJVectorGetObject(h->u.v, reinterpret_cast<void**>(&h->pu)), "IJVectorGetObject");
+  h->f_data = hypre_VectorData(hypre_ParVectorLocalVector(h->pf));
+  h->u_data = hypre_VectorData(hypre_ParVectorLocalVector(h->pu));
+  check(HYPRE_BoomerAMGCreate(&h->amg.s), "BoomerAMGCreate");
+  configure_amg(h->amg.s, false, true);
+  check(HYPRE_BoomerAMGSetup(h->amg.s, h->pA, h->pf, h->pu), "BoomerAMGSetup");
+  const std::int64_t max_id =
+      row_ids.empty() ? -1 : *std::max_element(row_ids.begin(), row_ids.end());
+  h->row_of_id.assign(static_cast<std::size_t>(max_id + 1), -1);
+  for (std::size_t k = 0; k < row_ids.size(); ++k)
+    h->row_of_id[static_cast<std::size_t>(row_ids[k])] = static_cast<std::int32_t>(k);
+  return h;
+}
+
+/// Today's rows against the hierarchy's: z = S^T M S r on matched rows, r / A_kk on the others.
+struct MatchedPreconditioner {
+  const AmgHierarchy::Impl& h;
+  std::vector<std::int32_t> row;  ///< today's row -> the hierarchy's row, -1 if unmatched
+  Eigen::VectorXd dinv;           ///< 1 / A_kk of today's matrix
+
+  MatchedPreconditioner(const AmgHierarchy::Impl& hier, const RowMatrix& A,
+                        const std::vector<std::int64_t>& row_ids)
+      : h(hier), row(row_ids.size(), -1), dinv(A.rows()) {
+    for (std::size_t k = 0; k < row_ids.size(); ++k) {
+      const auto id = static_cast<std::size_t>(row_ids[k]);
+      if (id < h.row_of_id.size()) row[k] = h.row_of_id[id];
+    }
+    const Eigen::VectorXd d = A.diagonal();
+    for (Eigen::Index k = 0; k < A.rows(); ++k) dinv[k] = d[k] != 0.0 ? 1.0 / d[k] : 1.0;
+  }
+
+  void apply(const Eigen::VectorXd& r, Eigen::VectorXd& z) const {
+    std::fill(h.f_data, h.f_data + h.rows, 0.0);
+    std::fill(h.u_data, h.u_data + h.rows, 0.0);
+    const auto n = static_cast<Eigen::Index>(row.size());
+    for (Eigen::Index k = 0; k < n; ++k)
+      if (row[static_cast<std::size_t>(k)] >= 0) h.f_data[row[static_cast<std::size_t>(k)]] = r[k];
+    check(HYPRE_BoomerAMGSolve(h.amg.s, h.pA, h.pf, h.pu), "BoomerAMGSolve");
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const std::int32_t o = row[static_cast<std::size_t>(k)];
+      z[k] = o >= 0 ? h.u_data[o] : dinv[k] * r[k];
+    }
+  }
+};
+
+struct PcgOutcome {
+  int iterations = 0;
+  bool converged = false;  ///< the recursive residual reached the tolerance
+};
+
+/// Preconditioned conjugate gradients (Hestenes & Stiefel 1952; Saad 2003, alg. 9.1) from the
+/// guess in x, stopping when |r|_2 <= tol |b|_2 on the recursive residual.
+PcgOutcome pcg(const RowMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x, double tol,
+               int max_iterations, const MatchedPreconditioner& M) {
+  const Eigen::Index n = A.rows();
+  Eigen::VectorXd r(n), z(n), p(n), q(n);
+  multiply(A, x, q);
+  r = b - q;
+  const double threshold = tol * b.norm();
+  PcgOutcome out;
+  if (r.norm() <= threshold) {
+    out.converged = true;
+    return out;
+  }
+  M.apply(r, z);
+  p = z;
+  double rz = r.dot(z);
+  while (out.iterations < max_iterations) {
+    multiply(A, p, q);
+    const double pq = p.dot(q);
+    if (!(pq > 0.0) || !(rz > 0.0)) break;  // breakdown: not positive definite here
+    const double alpha = rz / pq;
+    x += alpha * p;
+    r -= alpha * q;
+    ++out.iterations;
+    if (r.norm() <= threshold) {
+      out.converged = true;
+      break;
+    }
+    M.apply(r, z);
+    const double rz_new = r.dot(z);
+    p = z + (rz_new / rz) * p;
+    rz = rz_new;
+  }
+  return out;
+}
+
+}  // namespace
+
+AmgResult solve_boomeramg(const RowMatrix& A_in, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+                          const AmgOptions& opt, const std::vector<std::int64_t>& row_ids,
+                          AmgHierarchy& hier) {
+  const Eigen::Index n = A_in.rows();
+  const bool ids_dense =
+      static_cast<Eigen::Index>(row_ids.size()) == n &&
+      (row_ids.empty() ||
+       (*std::min_element(row_ids.begin(), row_ids.end()) >= 0 &&
+        *std::max_element(row_ids.begin(), row_ids.end()) < 16 * n + 1024));
+  if (!opt.symmetric || opt.singular || n == 0 || !ids_dense) {
+    hier.reset();
+    ++hier.solves_;
+    ++hier.setups_;
+    return solve_boomeramg(A_in, b, x, opt);
+  }
+  RowMatrix compressed;
+  if (!A_in.isCompressed()) {
+    compressed = A_in;
+    compressed.makeCompressed();
+  }
+  const auto& A = A_in.isCompressed() ? A_in : compressed;
+  if (x.size() != n) x = Eigen::VectorXd::Zero(n);
+  ensure_started();
+  ++hier.solves_;
+  AmgResult res;
+  const double bn = b.norm();
+  // At most two passes: with the kept hierarchy, then (if that did not converge) a fresh one.
+  for (int pass = 0; pass < 2; ++pass) {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto& h = hier.impl_;
+    const bool fresh = !h || h->renew || h->age >= AmgHierarchy::kMaxAge;
+    if (fresh) {
+      h = set_up(A, row_ids);
+      ++hier.setups_;
+    }
+    res.fresh_hierarchy = fresh;
+    const MatchedPreconditioner M(*h, A, row_ids);
+    res.setup_seconds += seconds_since(t0);
+    const auto t1 = std::chrono::steady_clock::now();
+    // The true residual decides; a recursive one just below the tolerance is continued.
+    for (int attempt = 0; attempt < 4 && res.iterations < opt.max_iterations; ++attempt) {
+      const PcgOutcome o = pcg(A, b, x, opt.tolerance, opt.max_iterations - res.iterations, M);
+      res.iterations += o.iterations;
+      res.residual = r_norm_of(A, b, x, false) / (bn > 0 ? bn : 1.0);
+      res.converged = std::isfinite(res.residual) && x.allFinite() && res.residual <= opt.tolerance;
+      if (res.converged || !o.converged) break;
+    }
+    res.solve_seconds += seconds_since(t1);
+    ++h->age;
+    if (res.converged) {
+      if (fresh) {
+        h->fresh_iterations = res.iterations;
+      } else if (res.iterations > 2 * h->fresh_iterations + 2) {
+        h->renew = true;
+      }
+      return res;
+    }
+    h->renew = true;
+    if (fresh || !x.allFinite()) break;
+  }
+  // Neither served (PCG stagnated, as it can on the last digits of the slightly non-symmetric
+  // Shao & Lo operator): the fresh solve with its GMRES fallback, from where PCG stopped.
+  if (!x.allFinite()) x.setZero();
+  const AmgResult last = solve_boomeramg(A, b, x, opt);
+  res.iterations += last.iterations;
+  res.residual = last.residual;
+  res.converged = last.converged;
+  res.setup_seconds += last.setup_seconds;
+  res.solve_seconds += last.solve_seconds;
+  ++hier.setups_;
   return res;
 }
 

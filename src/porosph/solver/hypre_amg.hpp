@@ -10,6 +10,9 @@
 // and finalised at exit. hypre's headers and MPI stay inside hypre_amg.cpp.
 
 #include <Eigen/Sparse>
+#include <cstdint>
+#include <memory>
+#include <vector>
 
 namespace porosph {
 
@@ -19,6 +22,7 @@ struct AmgResult {
   bool converged = false;
   double setup_seconds = 0;  ///< matrix copy + AMG hierarchy
   double solve_seconds = 0;  ///< Krylov iterations
+  bool fresh_hierarchy = true;  ///< the hierarchy was set up for this matrix (not reused)
 };
 
 struct AmgOptions {
@@ -33,5 +37,63 @@ struct AmgOptions {
 /// Solves A x = b (x: initial guess in, solution out) with AMG-preconditioned PCG or GMRES.
 AmgResult solve_boomeramg(const Eigen::SparseMatrix<double, Eigen::RowMajor>& A,
                           const Eigen::VectorXd& b, Eigen::VectorXd& x, const AmgOptions& opt);
+
+/// A BoomerAMG hierarchy kept from one time step to the next.
+///
+/// Why: a projection step's PPE needs only a few AMG-preconditioned iterations, and then the
+/// hierarchy's set-up costs more than the iterations (docs/performance.md: 13 ms of set-up
+/// against 2 ms an iteration on the 23k-unknown dam break). Between two steps the particles move
+/// by a fraction of h, so the matrix changes little, and the hierarchy of an earlier step is
+/// still a good preconditioner of today's matrix. The rows are matched by particle id: row k of
+/// today's system is preconditioned through the row of the same particle in the hierarchy's
+/// system; a particle that was not an unknown then gets its Jacobi scaling 1 / A_kk. Gathered
+/// this way the preconditioner S^T M S + D (S: the partial row match, M: one V-cycle, D: Jacobi on
+/// unmatched rows) is symmetric positive definite, so PCG converges to the same tolerance as with
+/// a fresh hierarchy; only the iteration count pays for the age.
+///
+/// Its V-cycle is the light one (one forward Gauss-Seidel sweep down, one backward up;
+/// hypre_amg.cpp, configure_amg): with the set-up paid once for several steps, cheap
+/// iterations win. On the 4 m x 3 m dam break (Shao & Lo, first 0.1 s) the solve phase took
+/// 2.1 s against 4.3 s with a fresh hierarchy and two symmetric sweeps each step.
+///
+/// When it is renewed: at the first solve, after reset(), when a solve needed more than
+/// twice the iterations of the solve right after the last set-up (plus two), or after
+/// kMaxAge solves. Deterministic (iteration counts only), so runs repeat bit for bit.
+class AmgHierarchy {
+ public:
+  /// Solves after which a hierarchy is renewed whatever its iteration counts.
+  static constexpr int kMaxAge = 50;
+
+  AmgHierarchy();
+  ~AmgHierarchy();
+  AmgHierarchy(AmgHierarchy&&) noexcept;
+  AmgHierarchy& operator=(AmgHierarchy&&) noexcept;
+  AmgHierarchy(const AmgHierarchy&) = delete;
+  AmgHierarchy& operator=(const AmgHierarchy&) = delete;
+
+  /// The next solve sets up a fresh hierarchy (a restart does this, so that a resumed run and
+  /// an uninterrupted one take the same path from the checkpoint on).
+  void reset();
+  /// Solves so far that set up a hierarchy, and solves in all (for the run summary).
+  [[nodiscard]] long setups() const { return setups_; }
+  [[nodiscard]] long solves() const { return solves_; }
+
+  struct Impl;
+
+ private:
+  friend AmgResult solve_boomeramg(const Eigen::SparseMatrix<double, Eigen::RowMajor>&,
+                                   const Eigen::VectorXd&, Eigen::VectorXd&, const AmgOptions&,
+                                   const std::vector<std::int64_t>&, AmgHierarchy&);
+  std::unique_ptr<Impl> impl_;
+  long setups_ = 0;
+  long solves_ = 0;
+};
+
+/// As above, with the hierarchy kept in `h` and reused while it serves (AmgHierarchy); row_ids
+/// holds the particle id of each row. Symmetric, non-singular systems only: the others take the
+/// fresh solve above.
+AmgResult solve_boomeramg(const Eigen::SparseMatrix<double, Eigen::RowMajor>& A,
+                          const Eigen::VectorXd& b, Eigen::VectorXd& x, const AmgOptions& opt,
+                          const std::vector<std::int64_t>& row_ids, AmgHierarchy& h);
 
 }  // namespace porosph

@@ -27,13 +27,15 @@ PpeResult run_solver(Solver& solver, const Eigen::SparseMatrix<double, Eigen::Ro
 
 }  // namespace
 
-PpeResult PpeSolver::solve(PpeSystem& sys, Eigen::VectorXd& x) const {
-  return solve(sys.A, sys.rhs, sys.singular, nullptr, true, x);
+PpeResult PpeSolver::solve(PpeSystem& sys, Eigen::VectorXd& x,
+                           const std::vector<std::int64_t>* row_ids) {
+  return solve(sys.A, sys.rhs, sys.singular, nullptr, true, x, row_ids);
 }
 
 PpeResult PpeSolver::solve(const Eigen::SparseMatrix<double, Eigen::RowMajor>& A,
                            Eigen::VectorXd& rhs, bool singular, const Eigen::VectorXd* weights,
-                           bool symmetric, Eigen::VectorXd& x) const {
+                           bool symmetric, Eigen::VectorXd& x,
+                           const std::vector<std::int64_t>* row_ids) {
   const auto n = A.rows();
   if (n == 0) return PpeResult{0, 0.0, true};
   if (x.size() != n) x = Eigen::VectorXd::Zero(n);
@@ -59,7 +61,8 @@ PpeResult PpeSolver::solve(const Eigen::SparseMatrix<double, Eigen::RowMajor>& A
     opt.max_iterations = max_it_;
     opt.symmetric = symmetric;
     opt.singular = singular;
-    const AmgResult a = solve_boomeramg(A, rhs, x, opt);
+    const AmgResult a =
+        row_ids ? solve_boomeramg(A, rhs, x, opt, *row_ids, amg_) : solve_boomeramg(A, rhs, x, opt);
     res = PpeResult{a.iterations, a.residual, a.converged};
   } else if (kind_ == PpeSolverKind::bicgstab_jacobi || !symmetric) {
     Eigen::BiCGSTAB<Mat, Eigen::DiagonalPreconditioner<double>> s;
@@ -139,8 +142,9 @@ void assemble_ppe_system(const PpeAssembly& in, PpeSystem& sys) {
   visit_kernel(in.kernel, [&](const auto& k) {
     for_each_particle(rows, [&](std::size_t row) {
       const std::size_t i = sys.particle_of_row[row];
-      std::vector<std::pair<int, double>> entries;
-      entries.reserve(static_cast<std::size_t>(start[row + 1] - start[row]));
+      auto* cols = A.innerIndexPtr() + start[row];
+      auto* vals = A.valuePtr() + start[row];
+      int e = 0;
       Real diag = 0, rhs = -in.source[i];
       for_each_neighbor(in.ctx, i, [&](std::size_t j, const VecD&, Real r) {
         if (!takes_part(j)) return;
@@ -148,19 +152,29 @@ void assemble_ppe_system(const PpeAssembly& in, PpeSystem& sys) {
             ppe_laplacian_shao_lo2003_coeff(ps.m[j], ps.rho[i], ps.rho[j], k.F(r), r * r, in.eta2);
         diag -= c;
         if (unknown[j]) {
-          entries.emplace_back(sys.row_of[j], c);
+          cols[e] = sys.row_of[j];
+          vals[e] = c;
+          ++e;
         } else {
           rhs -= c * ps.p[j];
           has_dirichlet[row] = 1;
         }
       });
-      entries.emplace_back(static_cast<int>(row), diag);
-      std::sort(entries.begin(), entries.end());
-      auto* cols = A.innerIndexPtr() + start[row];
-      auto* vals = A.valuePtr() + start[row];
-      for (std::size_t e = 0; e < entries.size(); ++e) {
-        cols[e] = entries[e].first;
-        vals[e] = entries[e].second;
+      cols[e] = static_cast<int>(row);
+      vals[e] = diag;
+      ++e;
+      // Columns ascending. Insertion sort: the neighbours come nearly in column order already
+      // (the store is sorted by cell), where std::sort of pairs was 5 % of a step.
+      for (int a = 1; a < e; ++a) {
+        const int col = cols[a];
+        const double val = vals[a];
+        int b = a;
+        for (; b > 0 && cols[b - 1] > col; --b) {
+          cols[b] = cols[b - 1];
+          vals[b] = vals[b - 1];
+        }
+        cols[b] = col;
+        vals[b] = val;
       }
       sys.rhs[static_cast<Eigen::Index>(row)] = rhs;
     });

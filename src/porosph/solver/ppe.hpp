@@ -25,6 +25,7 @@
 #include "porosph/kernels/kernel.hpp"
 #include "porosph/operators/sph_operators.hpp"
 #include "porosph/particles/particle_store.hpp"
+#include "porosph/solver/hypre_amg.hpp"
 
 namespace porosph {
 
@@ -61,19 +62,30 @@ class PpeSolver {
       : kind_(kind), tol_(tolerance), max_it_(max_iterations) {}
 
   /// Solves sys in place of x (x: warm start in, solution out, one entry per row).
-  PpeResult solve(PpeSystem& sys, Eigen::VectorXd& x) const;
+  /// row_ids: the particle id of each row; with amg_pcg the AMG hierarchy is then kept over
+  /// solves while it serves (AmgHierarchy), otherwise it is set up afresh.
+  PpeResult solve(PpeSystem& sys, Eigen::VectorXd& x,
+                  const std::vector<std::int64_t>* row_ids = nullptr);
 
   /// Solves A x = rhs. A singular system (null space: constants) has rhs made consistent with
   /// the weights w (the left null vector, e.g. particle volumes) and the gauge min x = 0.
-  /// `symmetric` false forces BiCGSTAB.
+  /// `symmetric` false forces BiCGSTAB. row_ids as above.
   PpeResult solve(const Eigen::SparseMatrix<double, Eigen::RowMajor>& A, Eigen::VectorXd& rhs,
                   bool singular, const Eigen::VectorXd* weights, bool symmetric,
-                  Eigen::VectorXd& x) const;
+                  Eigen::VectorXd& x, const std::vector<std::int64_t>* row_ids = nullptr);
+
+  /// The next solve sets up a fresh AMG hierarchy (at a checkpoint and a restart, so that a
+  /// resumed run repeats the uninterrupted one).
+  void reset_hierarchy() { amg_.reset(); }
+  /// AMG set-ups and solves so far (amg_pcg; both 0 otherwise).
+  [[nodiscard]] long amg_setups() const { return amg_.setups(); }
+  [[nodiscard]] long amg_solves() const { return amg_.solves(); }
 
  private:
   PpeSolverKind kind_;
   Real tol_;
   int max_it_;
+  AmgHierarchy amg_;  ///< kept over solves (amg_pcg with row ids)
 };
 
 }  // namespace porosph

@@ -185,10 +185,16 @@ void ProjectionSolver::refresh_neighbors(const ParticleStore& ps) {
   r_at_build_ = ps.r;
 }
 
-void ProjectionSolver::ensure_neighbors_current(const ParticleStore& ps) {
+bool ProjectionSolver::neighbors_stale(const ParticleStore& ps) const {
+  if (r_at_build_.size() != ps.size()) return true;
   const Real moved = max_over_fluid(
       ps, [&](std::size_t i) { return norm(p_.periodicity.delta(ps.r[i], r_at_build_[i])); });
-  if (moved > 0.5 * skin_) refresh_neighbors(ps);
+  return moved > 0.5 * skin_;
+}
+
+void ProjectionSolver::ensure_neighbors_current(const ParticleStore& ps) {
+  ScopedPhase timer(timers_, Phase::neighbors);
+  if (neighbors_stale(ps)) refresh_neighbors(ps);
 }
 
 void ProjectionSolver::update_eddy_viscosity(const ParticleStore& ps) {
@@ -269,8 +275,8 @@ void ProjectionSolver::update_porosity(ParticleStore& ps) const {
 }
 
 void ProjectionSolver::density_and_surface(ParticleStore& ps, StepStats& st) {
-  ScopedPhase timer(timers_, Phase::density);
   ensure_neighbors_current(ps);
+  ScopedPhase timer(timers_, Phase::density);
   const PairContext ctx = pair_context(ps);
   visit_kernel(kernel_, [&](const auto& k) {
     for_each_particle(ps.size(), [&](std::size_t i) {
@@ -309,7 +315,10 @@ void ProjectionSolver::solve_ppe(ParticleStore& ps, StepStats& st) {
   const auto rows = static_cast<Eigen::Index>(ppe_.particle_of_row.size());
   ppe_x_.resize(rows);
   for (Eigen::Index r = 0; r < rows; ++r) ppe_x_[r] = ps.p[ppe_.particle_of_row[static_cast<std::size_t>(r)]];
-  const PpeResult res = ppe_solver_.solve(ppe_, ppe_x_);
+  // The particle ids of the rows let the AMG hierarchy serve several steps (AmgHierarchy).
+  row_ids_.resize(static_cast<std::size_t>(rows));
+  for (std::size_t r = 0; r < row_ids_.size(); ++r) row_ids_[r] = ps.id[ppe_.particle_of_row[r]];
+  const PpeResult res = ppe_solver_.solve(ppe_, ppe_x_, &row_ids_);
   st.ppe_iterations = res.iterations;
   st.ppe_residual = res.residual;
   st.ppe_singular = ppe_.singular;
@@ -444,6 +453,9 @@ void ProjectionSolver::consistent_projection(ParticleStore& ps, Real dt, StepSta
     ppe_x_[k] = ps.p[i] - (p_.hydrostatic_split ? p_.hydrostatic_pressure(ps.r[i]) : 0.0);
     volume[k] = ps.m[i] / ps.rho[i];
   }
+  // A fresh AMG hierarchy every step (no row ids): its set-up is a small part of a solve of
+  // the wide consistent stencil, and a kept one cost more iterations than it saved (Chan flume,
+  // first 0.3 s: 14.1 s against 11.7 s of solve; docs/performance.md).
   const PpeResult res =
       ppe_solver_.solve(csys_.A, rhs, csys_.singular, nullptr, true, ppe_x_);
   st.ppe_iterations = res.iterations;
@@ -502,7 +514,10 @@ void ProjectionSolver::diagnostics(ParticleStore& ps, StepStats& st) {
 
 StepStats ProjectionSolver::step(ParticleStore& ps, Real dt_cap, Real time) {
   StepStats st;
-  rebuild_neighbors(ps);
+  // The list (built with a skin) serves until a particle has moved half the skin; the store is
+  // re-sorted by cell at each rebuild.
+  if (rebuild_due_ || neighbors_stale(ps)) rebuild_neighbors(ps);
+  rebuild_due_ = false;
   const Real dt_stable = next_dt(ps);
   if (!(dt_stable >= p_.dt_min))
     throw InstabilityError(dt_limit_message(ps, p_, max_accel_, dt_stable));

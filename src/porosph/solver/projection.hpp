@@ -59,6 +59,15 @@ class ProjectionSolver {
   [[nodiscard]] const DischargeDrive& drive() const { return drive_; }
   void set_drive(const DischargeDrive& d) { drive_ = d; }
 
+  /// The PPE solver's state kept over steps (the AMG hierarchy) is dropped: the next step sets
+  /// it up afresh. Called at checkpoints and on restore, so that a resumed run repeats the
+  /// uninterrupted one bit for bit.
+  void reset_solver_state() {
+    ppe_solver_.reset_hierarchy();
+    rebuild_due_ = true;
+  }
+  [[nodiscard]] const PpeSolver& ppe_solver() const { return ppe_solver_; }
+
   /// Neighbour list at the current positions (rebuilt; no reordering). For diagnostics, probes.
   void refresh_neighbors(const ParticleStore& ps);
   [[nodiscard]] PairContext pair_context(const ParticleStore& ps) const {
@@ -69,6 +78,8 @@ class ProjectionSolver {
   void rebuild_neighbors(ParticleStore& ps);
   /// The list is built with a skin; rebuilds it if a particle moved more than half the skin.
   void ensure_neighbors_current(const ParticleStore& ps);
+  /// A particle moved more than half the skin since the list was built (or none was built).
+  [[nodiscard]] bool neighbors_stale(const ParticleStore& ps) const;
   void predictor(ParticleStore& ps, Real dt);
   /// Smagorinsky eddy viscosity nu_t_ at the current positions and velocities.
   void update_eddy_viscosity(const ParticleStore& ps);
@@ -91,6 +102,7 @@ class ProjectionSolver {
   PpeSystem ppe_;
   ConsistentSystem csys_;
   Eigen::VectorXd ppe_x_;
+  std::vector<std::int64_t> row_ids_;  ///< particle id of each PPE row (AMG hierarchy reuse)
   std::vector<Real> source_;  ///< PPE right-hand side b_i per particle
   std::vector<Real> dirichlet_;  ///< p' of the free-surface particles (hydrostatic split)
   std::vector<Real> hydrostatic_;  ///< p_h per slot (hydrostatic split)
@@ -104,6 +116,9 @@ class ProjectionSolver {
   std::vector<Real> nu_t_;        ///< Smagorinsky eddy viscosity per slot [m^2/s] (this step)
   Real max_nu_t_ = 0;             ///< largest nu_t of the last step, for the viscous dt limit
   std::vector<VecD> r_at_build_;  ///< positions at the last neighbour-list build
+  /// The next step re-sorts the store and rebuilds the list whether or not a particle moved
+  /// half the skin (the first step, and after reset_solver_state()).
+  bool rebuild_due_ = true;
   /// Per slot, the semi-implicit drag factor s_i = 1 / (1 + dt (a_i + b_i |v_i|)) of this step
   /// (1 in clear water and on walls); the corrector scales the pressure acceleration by it, so
   /// that pressure and drag are implicit together (docs/porous.md §5).

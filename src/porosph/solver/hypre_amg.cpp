@@ -346,13 +346,70 @@ void multiply(const RowMatrix& A, const Eigen::VectorXd& p, Eigen::VectorXd& q) 
   }
 }
 
+/// Off-diagonal entries below this share of their rows' largest ones (geometric mean of the
+/// two rows) leave the matrix the kept hierarchy is built from (filtered_for_amg).
+constexpr double kFilterThreshold = 0.1;
+
+/// A with its weak off-diagonal entries (|a_ij| < theta sqrt(max_i max_j), max_i the largest
+/// off-diagonal magnitude of row i) lumped into the diagonal: the matrix that the kept
+/// hierarchy is built from. The test is symmetric in i and j, so a symmetric A gives a symmetric
+/// filtered matrix, and lumping keeps the row sums, so constants stay in the near null space and
+/// diagonal dominance, hence positive definiteness, is kept. The Shao & Lo rows (21 entries on
+/// average) keep about 9: the kernel weight F(r) r^2 / (r^2 + eta^2) falls steeply towards 2h.
+/// PCG still multiplies by A itself; only the preconditioner sees the filtered matrix. On the
+/// 4 m x 3 m dam break (first 0.3 s) the solve phase took 7.5 s against 9.6 s unfiltered, at
+/// 17.0 iterations a step against 16.2 (docs/performance.md).
+RowMatrix filtered_for_amg(const RowMatrix& A, double theta) {
+  const Eigen::Index n = A.rows();
+  const int* outer = A.outerIndexPtr();
+  const int* inner = A.innerIndexPtr();
+  const double* val = A.valuePtr();
+  std::vector<double> row_max(static_cast<std::size_t>(n), 0.0);
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (int e = outer[i]; e < outer[i + 1]; ++e)
+      if (inner[e] != i) row_max[static_cast<std::size_t>(i)] =
+          std::max(row_max[static_cast<std::size_t>(i)], std::abs(val[e]));
+  auto keep = [&](Eigen::Index i, int e) {
+    const int j = inner[e];
+    return j == i || std::abs(val[e]) >= theta * std::sqrt(row_max[static_cast<std::size_t>(i)] *
+                                                           row_max[static_cast<std::size_t>(j)]);
+  };
+  RowMatrix F(n, n);
+  Eigen::Index nnz = 0;
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (int e = outer[i]; e < outer[i + 1]; ++e) nnz += keep(i, e) ? 1 : 0;
+  F.resizeNonZeros(nnz);
+  int* f_outer = F.outerIndexPtr();
+  int* f_inner = F.innerIndexPtr();
+  double* f_val = F.valuePtr();
+  int k = 0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    f_outer[i] = k;
+    double lumped = 0;
+    int diag = -1;
+    for (int e = outer[i]; e < outer[i + 1]; ++e) {
+      if (!keep(i, e)) {
+        lumped += val[e];
+        continue;
+      }
+      if (inner[e] == i) diag = k;
+      f_inner[k] = inner[e];
+      f_val[k] = val[e];
+      ++k;
+    }
+    if (diag >= 0) f_val[diag] += lumped;
+  }
+  f_outer[n] = k;
+  return F;
+}
+
 /// A fresh hierarchy for A, its rows named by row_ids.
 std::unique_ptr<AmgHierarchy::Impl> set_up(const RowMatrix& A,
                                           const std::vector<std::int64_t>& row_ids) {
   auto h = std::make_unique<AmgHierarchy::Impl>();
   h->rows = static_cast<int>(A.rows());
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(A.rows());
-  copy_matrix(A, h->A);
+  copy_matrix(filtered_for_amg(A, kFilterThreshold), h->A);
   copy_vector(zero, h->f);
   copy_vector(zero, h->u);
   check(HYPRE_IJMatrixGetObject(h->A.m, reinterpret_cast<void**>(&h->pA)), "IJMatrixGetObject");

@@ -23,6 +23,9 @@
 //                         predictor, density (density summation + free surface), ppe_assembly,
 //                         ppe_solve (consistent: right-hand side, solve and velocity update),
 //                         corrector (shao_lo only)
+//   ns_pp_rebuild         one neighbour-list build on its own (after the timed steps), ns per
+//                         particle: the list serves until a particle has moved half the skin,
+//                         so ns_pp_neighbors is the rebuild cost spread over the steps it served
 //   ppe_iters             PPE iterations per step
 //   particles, fluid, unknowns, threads
 //   rss_pp                peak resident memory (VmHWM, reset before the case is built) per
@@ -174,6 +177,11 @@ void run_case(benchmark::State& state, Config c) {
     ++steps;
   }
   const double cpu = process_cpu_seconds() - cpu0;
+  // The list serves several steps (until a particle moved half the skin; a still tank may not
+  // rebuild in the timed steps at all), so the rebuild is also timed once on its own.
+  const auto tr = std::chrono::steady_clock::now();
+  sim.solver().refresh_neighbors(sim.particles());
+  const double rebuild = std::chrono::duration<double>(std::chrono::steady_clock::now() - tr).count();
   const PhaseTimers& after = sim.solver().timers();
   const double per = 1e9 / (particles * static_cast<double>(steps));
   state.counters["ns_pp_step"] = wall * per;
@@ -182,6 +190,7 @@ void run_case(benchmark::State& state, Config c) {
     state.counters[fmt::format("ns_pp_{}", kPhaseNames[static_cast<std::size_t>(p)])] =
         (after.seconds(ph) - before.seconds(ph)) * per;
   }
+  state.counters["ns_pp_rebuild"] = rebuild * 1e9 / particles;
   state.counters["ppe_iters"] = iters / static_cast<double>(steps);
   state.counters["particles"] = particles;
   state.counters["fluid"] = fluid;

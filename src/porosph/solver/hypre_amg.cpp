@@ -330,6 +330,12 @@ namespace {
 
 using RowMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor>;
 
+/// PCG iterations a pass of the kept-hierarchy solve may take before it gives up: with a fresh
+/// hierarchy (a few tens are normal), and with a kept one (at least this, or four times the
+/// count right after its set-up).
+constexpr int kFreshPassBudget = 200;
+constexpr int kKeptPassBudget = 50;
+
 /// Below this many rows the product runs on one thread (as parallel_cg.cpp).
 constexpr Eigen::Index kParallelRows = 16384;
 
@@ -489,10 +495,12 @@ PcgOutcome pcg(const RowMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x,
     x += alpha * p;
     r -= alpha * q;
     ++out.iterations;
-    if (r.norm() <= threshold) {
+    const double rn = r.norm();
+    if (rn <= threshold) {
       out.converged = true;
       break;
     }
+    if (!(rn < 1e6 * b.norm())) break;  // diverging (or not finite): give up at once
     M.apply(r, z);
     const double rz_new = r.dot(z);
     p = z + (rz_new / rz) * p;
@@ -529,7 +537,10 @@ AmgResult solve_boomeramg(const RowMatrix& A_in, const Eigen::VectorXd& b, Eigen
   ++hier.solves_;
   AmgResult res;
   const double bn = b.norm();
+  const Eigen::VectorXd x0 = x;
   // At most two passes: with the kept hierarchy, then (if that did not converge) a fresh one.
+  // Each has a budget, so that a hierarchy that does not serve (or a system on which this PCG
+  // does not converge, e.g. a strongly non-symmetric one) costs little before the fallback.
   for (int pass = 0; pass < 2; ++pass) {
     const auto t0 = std::chrono::steady_clock::now();
     auto& h = hier.impl_;
@@ -542,30 +553,35 @@ AmgResult solve_boomeramg(const RowMatrix& A_in, const Eigen::VectorXd& b, Eigen
     const MatchedPreconditioner M(*h, A, row_ids);
     res.setup_seconds += seconds_since(t0);
     const auto t1 = std::chrono::steady_clock::now();
+    const int budget = std::min(opt.max_iterations - res.iterations,
+                                fresh ? kFreshPassBudget
+                                      : std::max(kKeptPassBudget, 4 * h->fresh_iterations));
+    int its = 0;
     // The true residual decides; a recursive one just below the tolerance is continued.
-    for (int attempt = 0; attempt < 4 && res.iterations < opt.max_iterations; ++attempt) {
-      const PcgOutcome o = pcg(A, b, x, opt.tolerance, opt.max_iterations - res.iterations, M);
-      res.iterations += o.iterations;
+    for (int attempt = 0; attempt < 4 && its < budget; ++attempt) {
+      const PcgOutcome o = pcg(A, b, x, opt.tolerance, budget - its, M);
+      its += o.iterations;
       res.residual = r_norm_of(A, b, x, false) / (bn > 0 ? bn : 1.0);
       res.converged = std::isfinite(res.residual) && x.allFinite() && res.residual <= opt.tolerance;
       if (res.converged || !o.converged) break;
     }
+    res.iterations += its;
     res.solve_seconds += seconds_since(t1);
     ++h->age;
     if (res.converged) {
       if (fresh) {
-        h->fresh_iterations = res.iterations;
-      } else if (res.iterations > 2 * h->fresh_iterations + 2) {
+        h->fresh_iterations = its;
+      } else if (its > 2 * h->fresh_iterations + 2) {
         h->renew = true;
       }
       return res;
     }
     h->renew = true;
-    if (fresh || !x.allFinite()) break;
+    x = x0;
+    if (fresh) break;
   }
-  // Neither served (PCG stagnated, as it can on the last digits of the slightly non-symmetric
-  // Shao & Lo operator): the fresh solve with its GMRES fallback, from where PCG stopped.
-  if (!x.allFinite()) x.setZero();
+  // Neither served: the fresh solve of hypre's PCG, with its GMRES fallback for the slightly
+  // non-symmetric Shao & Lo operator, from the initial guess, with the whole budget.
   const AmgResult last = solve_boomeramg(A, b, x, opt);
   res.iterations += last.iterations;
   res.residual = last.residual;

@@ -24,13 +24,14 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-PHASES = [  # (counter, legend)
-    ("ns_pp_neighbors", "neighbour rebuild"),
+PHASES = [  # (counter, legend); ns_pp_rebuild is absent from CSVs written before it existed
+    ("ns_pp_rebuild", "one neighbour-list rebuild"),
+    ("ns_pp_neighbors", "neighbours, per step"),
     ("ns_pp_ppe_assembly", "PPE assembly"),
     ("ns_pp_ppe_solve", "PPE solve"),
     ("ns_pp_step", "whole step"),
 ]
-COLORS = {"ns_pp_neighbors": "tab:green", "ns_pp_ppe_assembly": "tab:orange",
+COLORS = {"ns_pp_rebuild": "tab:olive", "ns_pp_neighbors": "tab:green", "ns_pp_ppe_assembly": "tab:orange",
           "ns_pp_ppe_solve": "tab:red", "ns_pp_step": "black"}
 STYLES = {"tank": ("-", "o"), "channel": ("--", "s"), "channel_closed": (":", "^")}
 
@@ -92,6 +93,8 @@ def main():
             ls, mk = STYLES.get(prob, ("-.", "x"))
             for key, label in PHASES:
                 t = np.array([num(r, key) for r in sel]) * 1e-3  # ns -> us
+                if np.all(np.isnan(t)):
+                    continue
                 ax.loglog(n, t, ls=ls, marker=mk, color=COLORS[key],
                           label=f"{label} ({prob})")
         ax.set_title(f"{op} ({tmax} threads)", fontsize=9)
@@ -133,15 +136,15 @@ def main():
     if a.table:
         print()
         print("| problem | operator | threads | N (fluid + wall) | steps timed | step [ms] | "
-              "step [ns/particle] | CPU [ns/particle] | neighbours | PPE assembly | PPE solve | "
+              "step [ns/particle] | CPU [ns/particle] | neighbours | one rebuild | PPE assembly | PPE solve | "
               "PPE iterations | peak RSS [B/particle] |")
-        print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+        print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
         for r in sorted(rows, key=lambda r: (list(STYLES).index(r["problem"]) if r["problem"] in STYLES else 9,
                                             not r["op"].startswith("consistent"), r["op"], r["n_target"], -r["threads_n"])):
             print(f"| {r['problem']} | {r['op']} | {r['threads_n']} | {num(r, 'particles'):.0f} | "
                   f"{int(float(r['iterations']))} | {num(r, 'real_time'):.0f} | "
                   f"{num(r, 'ns_pp_step'):.0f} | {num(r, 'cpu_pp_step'):.0f} | {num(r, 'ns_pp_neighbors'):.0f} | "
-                  f"{num(r, 'ns_pp_ppe_assembly'):.0f} | {num(r, 'ns_pp_ppe_solve'):.0f} | "
+                  f"{num(r, 'ns_pp_rebuild'):.0f} | {num(r, 'ns_pp_ppe_assembly'):.0f} | {num(r, 'ns_pp_ppe_solve'):.0f} | "
                   f"{num(r, 'ppe_iters'):.0f} | {num(r, 'rss_pp'):.0f} |")
         speed = []
         for r1 in (r for r in rows if r["threads_n"] == 1):

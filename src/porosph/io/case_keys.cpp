@@ -77,7 +77,8 @@ std::vector<CaseKeyDoc> numerics_keys() {
        "Weight of the density-invariant part when source is mixed (ignored otherwise).", "[0, 1]"},
       {"numerics.ppe.solver", "choice", "-", "cg_jacobi",
        "Linear solver and preconditioner: hypre BoomerAMG as the preconditioner of PCG (GMRES "
-       "for a non-symmetric system), or Eigen CG or BiCGSTAB with Jacobi (docs/performance.md).",
+       "for a non-symmetric system; with operator shao_lo the hierarchy is kept over steps while "
+       "it serves), or Eigen CG or BiCGSTAB with Jacobi (docs/performance.md).",
        "cg_jacobi, bicgstab_jacobi, amg_pcg"},
       {"numerics.ppe.reference", "choice", "-", "none",
        "What the consistent projection makes divergence-free: the velocity (none), or its "

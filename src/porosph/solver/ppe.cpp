@@ -145,11 +145,13 @@ void assemble_ppe_system(const PpeAssembly& in, PpeSystem& sys) {
       auto* cols = A.innerIndexPtr() + start[row];
       auto* vals = A.valuePtr() + start[row];
       int e = 0;
-      Real diag = 0, rhs = -in.source[i];
-      for_each_neighbor(in.ctx, i, [&](std::size_t j, const VecD&, Real r) {
+      Real diag = 0, rhs = 0, div = 0;
+      for_each_neighbor(in.ctx, i, [&](std::size_t j, const VecD& r_ij, Real r) {
+        const Real F = k.F(r);
+        if (in.divergence) div += divergence_pair_walls(ps, i, j, r_ij, F);
         if (!takes_part(j)) return;
-        const Real c =
-            ppe_laplacian_shao_lo2003_coeff(ps.m[j], ps.rho[i], ps.rho[j], k.F(r), r * r, in.eta2);
+        const Real c = ppe_laplacian_shao_lo2003_coeff(ps.m[j], ps.rho[i], ps.rho[j], F, r * r,
+                                                       in.eta2);
         diag -= c;
         if (unknown[j]) {
           cols[e] = sys.row_of[j];
@@ -176,7 +178,13 @@ void assemble_ppe_system(const PpeAssembly& in, PpeSystem& sys) {
         cols[b] = col;
         vals[b] = val;
       }
-      sys.rhs[static_cast<Eigen::Index>(row)] = rhs;
+      Real b = in.source[i];
+      if (in.divergence) {
+        const Real div_u = div / ps.rho[i];
+        const Real w = ps.kind[i] == ParticleKind::wall ? 1.0 : in.divergence->fluid_weight;
+        b += (w == 1.0 ? div_u : w * div_u) / in.divergence->dt;
+      }
+      sys.rhs[static_cast<Eigen::Index>(row)] = rhs - b;
     });
   });
   sys.singular =

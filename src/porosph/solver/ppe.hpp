@@ -37,6 +37,33 @@ struct PpeSystem {
   bool singular = false;
 };
 
+/// Pair term of rho_i (div u)_i with walls at rest: across a fluid-wall pair only the velocity
+/// normal to the wall counts (no penetration; sliding along a wall is no source of divergence);
+/// wall-wall pairs give nothing. (div u)_i = (sum of these over the neighbours) / rho_i.
+inline Real divergence_pair_walls(const ParticleStore& ps, std::size_t i, std::size_t j,
+                                  const VecD& r_ij, Real F) {
+  const bool wall_i = ps.kind[i] == ParticleKind::wall;
+  const bool wall_j = ps.kind[j] == ParticleKind::wall;
+  if (wall_i && wall_j) return 0.0;
+  VecD u_ij;
+  if (wall_j) {
+    u_ij = dot(ps.u[i], ps.normal[j]) * ps.normal[j];
+  } else if (wall_i) {
+    u_ij = -dot(ps.u[j], ps.normal[i]) * ps.normal[i];
+  } else {
+    u_ij = ps.u[i] - ps.u[j];
+  }
+  return divergence_pair(ps.m[j], u_ij, F, r_ij);
+}
+
+/// The divergence part of the right-hand side, summed in the assembly's own pass over the
+/// neighbours (one pass instead of two): b_i = source_i + w_i (div u*)_i / dt, w_i = 1 on wall
+/// rows and `fluid_weight` on fluid rows (1 for the divergence source, 1 - w for the mixed one).
+struct FusedDivergence {
+  Real dt;
+  Real fluid_weight;
+};
+
 /// What the assembly reads. Densities ps.rho and the free-surface flags ps.surface must be
 /// current; ps.p holds the Dirichlet values of free-surface particles (0 in the solver).
 struct PpeAssembly {
@@ -45,6 +72,9 @@ struct PpeAssembly {
   const Kernel& kernel;
   Real eta2;                        ///< (0.1 h)^2
   const std::vector<Real>& source;  ///< b_i of div(grad p / rho)_i = b_i per particle
+  /// With it, source holds only the rest of b_i (the density part) and the divergence part is
+  /// added here.
+  const FusedDivergence* divergence = nullptr;
 };
 
 /// Builds the system A p = rhs (A = -L) for the unknowns described above.

@@ -35,45 +35,31 @@ VecD semi_implicit_drag(const VecD& v, const VecD& f, Real dt, Real a, Real b) {
   return (v + dt * f) / (1.0 + dt * (a + b * norm(v)));
 }
 
-/// Velocity divergence (div u)_i with walls at rest, at the current positions. Across a
-/// fluid-wall pair only the velocity normal to the wall counts (no penetration; sliding along a
-/// wall is no source of divergence).
+/// Velocity divergence (div u)_i with walls at rest, at the current positions
+/// (divergence_pair_walls, ppe.hpp).
 template <class K>
 Real divergence_at(const K& k, const PairContext& ctx, const ParticleStore& ps, std::size_t i) {
-  const bool wall_i = ps.kind[i] == ParticleKind::wall;
   Real div = 0;
   for_each_neighbor(ctx, i, [&](std::size_t j, const VecD& r_ij, Real r) {
-    const bool wall_j = ps.kind[j] == ParticleKind::wall;
-    if (wall_i && wall_j) return;
-    VecD u_ij;
-    if (wall_j) {
-      u_ij = dot(ps.u[i], ps.normal[j]) * ps.normal[j];
-    } else if (wall_i) {
-      u_ij = -dot(ps.u[j], ps.normal[i]) * ps.normal[i];
-    } else {
-      u_ij = ps.u[i] - ps.u[j];
-    }
-    div += divergence_pair(ps.m[j], u_ij, k.F(r), r_ij);
+    div += divergence_pair_walls(ps, i, j, r_ij, k.F(r));
   });
   return div / ps.rho[i];
 }
 
-/// Right-hand side b_i of div(grad p / rho)_i = b_i.
+/// Right-hand side b_i of div(grad p / rho)_i = b_i, its density part here and its divergence
+/// part added by the assembly in its own pass over the neighbours (ppe.hpp, FusedDivergence).
 /// Fluid: the density-invariant source of Shao & Lo (2003), paper eq. 16,
 /// (n rho0 - rho*) / (n rho0 dt^2); the divergence source of Cummins & Rudman (1999),
 /// div u* / dt; or their weighted mix.
 /// Wall: div u* / dt with the wall at rest. The no-penetration jump of u* across the wall is
 /// shared by the fluid and the wall particles of each pair; without the wall half the
 /// projection would remove only half of the normal velocity (docs/decisions/0001-walls.md).
-template <class K>
-Real ppe_source_term(const K& k, const PairContext& ctx, const ParticleStore& ps, std::size_t i,
-                     Real dt, Real rho0, PpeSourceKind kind, Real weight) {
-  if (ps.kind[i] == ParticleKind::wall || kind == PpeSourceKind::divergence)
-    return divergence_at(k, ctx, ps, i) / dt;
+Real ppe_density_source(const ParticleStore& ps, std::size_t i, Real dt, Real rho0,
+                        PpeSourceKind kind, Real weight) {
+  if (ps.kind[i] == ParticleKind::wall || kind == PpeSourceKind::divergence) return 0.0;
   const Real rho_ref = ps.n[i] * rho0;
   const Real b_density = (rho_ref - ps.rho[i]) / (rho_ref * dt * dt);
-  if (kind == PpeSourceKind::density) return b_density;
-  return weight * b_density + (1.0 - weight) * divergence_at(k, ctx, ps, i) / dt;
+  return kind == PpeSourceKind::density ? b_density : weight * b_density;
 }
 
 /// The sane band of the summation density rho* of a fluid particle, as multiples of n rho0
@@ -298,16 +284,18 @@ void ProjectionSolver::assemble_ppe(ParticleStore& ps, Real dt) {
   ScopedPhase timer(timers_, Phase::ppe_assembly);
   const PairContext ctx = pair_context(ps);
   source_.assign(ps.size(), 0.0);
-  visit_kernel(kernel_, [&](const auto& k) {
-    for_each_particle(ps.size(), [&](std::size_t i) {
-      if (ps.surface[i]) {
-        ps.p[i] = 0.0;  // the Dirichlet value
-        return;
-      }
-      source_[i] = ppe_source_term(k, ctx, ps, i, dt, p_.rho0, p_.ppe_source, p_.ppe_mixed_weight);
-    });
+  for_each_particle(ps.size(), [&](std::size_t i) {
+    if (ps.surface[i]) {
+      ps.p[i] = 0.0;  // the Dirichlet value
+      return;
+    }
+    source_[i] = ppe_density_source(ps, i, dt, p_.rho0, p_.ppe_source, p_.ppe_mixed_weight);
   });
-  assemble_ppe_system(PpeAssembly{ps, ctx, kernel_, p_.eta2(), source_}, ppe_);
+  // Wall rows always take the divergence source; fluid rows with the weight of their kind.
+  const FusedDivergence div{dt, p_.ppe_source == PpeSourceKind::density    ? 0.0
+                                : p_.ppe_source == PpeSourceKind::mixed ? 1.0 - p_.ppe_mixed_weight
+                                                                        : 1.0};
+  assemble_ppe_system(PpeAssembly{ps, ctx, kernel_, p_.eta2(), source_, &div}, ppe_);
 }
 
 void ProjectionSolver::solve_ppe(ParticleStore& ps, StepStats& st) {

@@ -323,6 +323,8 @@ void ProjectionSolver::corrector(ParticleStore& ps, Real dt) {
   ScopedPhase timer(timers_, Phase::corrector);
   const PairContext ctx = pair_context(ps);
   std::vector<VecD> grad(ps.size());
+  // The renormalisation matrix M serves the corrected gradient only.
+  const bool corrected = p_.pressure_gradient == PressureGradientKind::corrected;
   visit_kernel(kernel_, [&](const auto& k) {
     for_each_particle(ps.size(), [&](std::size_t i) {
       if (ps.kind[i] != ParticleKind::fluid) return;
@@ -331,17 +333,15 @@ void ProjectionSolver::corrector(ParticleStore& ps, Real dt) {
       const Real p_i = ps.p[i], rho_i = ps.rho[i];
       for_each_neighbor(ctx, i, [&](std::size_t j, const VecD& r_ij, Real r) {
         const Real F = k.F(r);
-        const Real V_j = ps.m[j] / ps.rho[j];
         if (p_.pressure_gradient != PressureGradientKind::difference) {
           g += grad_p_symmetric_pair(ps.m[j], p_i, rho_i, ps.p[j], ps.rho[j], F, r_ij);
-          add_renormalisation_pair(M, V_j, F, r_ij);
+          if (corrected) add_renormalisation_pair(M, ps.m[j] / ps.rho[j], F, r_ij);
           return;
         }
-        g += grad_p_difference_pair(V_j, p_i, ps.p[j], F, r_ij) / rho_i;
-        add_renormalisation_pair(M, V_j, F, r_ij);
+        g += grad_p_difference_pair(ps.m[j] / ps.rho[j], p_i, ps.p[j], F, r_ij) / rho_i;
       });
       // Renormalise where the matrix is well conditioned (not for near-isolated particles).
-      if (p_.pressure_gradient == PressureGradientKind::corrected && M.det() > 0.25) g = M.solve(g);
+      if (corrected && M.det() > 0.25) g = M.solve(g);
       // The sums above give grad p / (n rho0); the pore water feels grad p / rho0
       // (docs/porous.md §5): scale by n_i (exactly 1 in clear water).
       grad[i] = ps.n[i] * g;

@@ -49,5 +49,9 @@ add_test(NAME post_flume_run
 add_test(NAME post_flume_paper
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/python/test_post_flume_paper.py
                  $<TARGET_FILE:porosph> ${CMAKE_CURRENT_BINARY_DIR}/post_flume_paper)
-set_tests_properties(post_flume post_flume_run post_flume_paper PROPERTIES LABELS unit
+# Every shipped case passes `porosph check`.
+add_test(NAME shipped_cases
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/python/test_shipped_cases.py
+                 $<TARGET_FILE:porosph> ${PROJECT_SOURCE_DIR}/cases)
+set_tests_properties(post_flume post_flume_run post_flume_paper shipped_cases PROPERTIES LABELS unit
                      ENVIRONMENT OMP_NUM_THREADS=1)

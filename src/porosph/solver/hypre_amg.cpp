@@ -352,10 +352,6 @@ void multiply(const RowMatrix& A, const Eigen::VectorXd& p, Eigen::VectorXd& q) 
   }
 }
 
-/// Off-diagonal entries below this share of their rows' largest ones (geometric mean of the
-/// two rows) leave the matrix the kept hierarchy is built from (filtered_for_amg).
-constexpr double kFilterThreshold = 0.1;
-
 /// A with its weak off-diagonal entries (|a_ij| < theta sqrt(max_i max_j), max_i the largest
 /// off-diagonal magnitude of row i) lumped into the diagonal: the matrix that the kept
 /// hierarchy is built from. The test is symmetric in i and j, so a symmetric A gives a symmetric
@@ -364,7 +360,8 @@ constexpr double kFilterThreshold = 0.1;
 /// average) keep about 9: the kernel weight F(r) r^2 / (r^2 + eta^2) falls steeply towards 2h.
 /// PCG still multiplies by A itself; only the preconditioner sees the filtered matrix. On the
 /// 4 m x 3 m dam break (first 0.3 s) the solve phase took 7.5 s against 9.6 s unfiltered, at
-/// 17.0 iterations a step against 16.2 (docs/performance.md).
+/// 17.0 iterations a step against 16.2 (docs/performance.md). The consistent operator's wide
+/// stencil takes a lighter filter (AmgPolicy::consistent, 0.03; 0.1 cost 7x the iterations).
 RowMatrix filtered_for_amg(const RowMatrix& A, double theta) {
   const Eigen::Index n = A.rows();
   const int* outer = A.outerIndexPtr();
@@ -411,11 +408,16 @@ RowMatrix filtered_for_amg(const RowMatrix& A, double theta) {
 
 /// A fresh hierarchy for A, its rows named by row_ids.
 std::unique_ptr<AmgHierarchy::Impl> set_up(const RowMatrix& A,
-                                          const std::vector<std::int64_t>& row_ids) {
+                                          const std::vector<std::int64_t>& row_ids,
+                                          const AmgPolicy& policy) {
   auto h = std::make_unique<AmgHierarchy::Impl>();
   h->rows = static_cast<int>(A.rows());
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(A.rows());
-  copy_matrix(filtered_for_amg(A, kFilterThreshold), h->A);
+  if (policy.filter > 0) {
+    copy_matrix(filtered_for_amg(A, policy.filter), h->A);
+  } else {
+    copy_matrix(A, h->A);
+  }
   copy_vector(zero, h->f);
   copy_vector(zero, h->u);
   check(HYPRE_IJMatrixGetObject(h->A.m, reinterpret_cast<void**>(&h->pA)), "IJMatrixGetObject");
@@ -424,7 +426,7 @@ std::unique_ptr<AmgHierarchy::Impl> set_up(const RowMatrix& A,
   h->f_data = hypre_VectorData(hypre_ParVectorLocalVector(h->pf));
   h->u_data = hypre_VectorData(hypre_ParVectorLocalVector(h->pu));
   check(HYPRE_BoomerAMGCreate(&h->amg.s), "BoomerAMGCreate");
-  configure_amg(h->amg.s, false, true);
+  configure_amg(h->amg.s, false, policy.light_cycle);
   check(HYPRE_BoomerAMGSetup(h->amg.s, h->pA, h->pf, h->pu), "BoomerAMGSetup");
   const std::int64_t max_id =
       row_ids.empty() ? -1 : *std::max_element(row_ids.begin(), row_ids.end());
@@ -544,9 +546,10 @@ AmgResult solve_boomeramg(const RowMatrix& A_in, const Eigen::VectorXd& b, Eigen
   for (int pass = 0; pass < 2; ++pass) {
     const auto t0 = std::chrono::steady_clock::now();
     auto& h = hier.impl_;
-    const bool fresh = !h || h->renew || h->age >= AmgHierarchy::kMaxAge;
+    const AmgPolicy& policy = hier.policy_;
+    const bool fresh = !policy.keep || !h || h->renew || h->age >= AmgHierarchy::kMaxAge;
     if (fresh) {
-      h = set_up(A, row_ids);
+      h = set_up(A, row_ids, policy);
       ++hier.setups_;
     }
     res.fresh_hierarchy = fresh;
@@ -554,7 +557,8 @@ AmgResult solve_boomeramg(const RowMatrix& A_in, const Eigen::VectorXd& b, Eigen
     res.setup_seconds += seconds_since(t0);
     const auto t1 = std::chrono::steady_clock::now();
     const int budget = std::min(opt.max_iterations - res.iterations,
-                                fresh ? kFreshPassBudget
+                                !policy.keep ? opt.max_iterations
+                                : fresh      ? kFreshPassBudget
                                       : std::max(kKeptPassBudget, 4 * h->fresh_iterations));
     int its = 0;
     // The true residual decides; a recursive one just below the tolerance is continued.

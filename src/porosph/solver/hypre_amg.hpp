@@ -59,6 +59,21 @@ AmgResult solve_boomeramg(const Eigen::SparseMatrix<double, Eigen::RowMajor>& A,
 /// When it is renewed: at the first solve, after reset(), when a solve needed more than
 /// twice the iterations of the solve right after the last set-up (plus two), or after
 /// kMaxAge solves. Deterministic (iteration counts only), so runs repeat bit for bit.
+/// How AmgHierarchy builds and keeps its hierarchy; chosen per PPE operator by measurement
+/// (docs/performance.md, "A kept AMG hierarchy ...").
+struct AmgPolicy {
+  bool keep = true;          ///< reuse the hierarchy over solves while it serves
+  bool light_cycle = true;   ///< one forward / backward Gauss-Seidel sweep (else two symmetric)
+  double filter = 0.1;       ///< weak-entry threshold of the matrix the hierarchy is built from
+
+  /// The Shao & Lo system (narrow stencil, an M-matrix): kept, light, filter 0.1.
+  static AmgPolicy shao_lo() { return {}; }
+  /// The consistent system D G (wide stencil): fresh every solve, two symmetric sweeps, only
+  /// the weakest entries filtered (0.03). Chan flume, first 0.3 s: solve 9.1 s against
+  /// 12.3-14.1 s with hypre's own PCG on the unfiltered matrix, at 31 iterations against 30.
+  static AmgPolicy consistent() { return {false, false, 0.03}; }
+};
+
 class AmgHierarchy {
  public:
   /// Solves after which a hierarchy is renewed whatever its iteration counts.
@@ -74,6 +89,11 @@ class AmgHierarchy {
   /// The next solve sets up a fresh hierarchy (a restart does this, so that a resumed run and
   /// an uninterrupted one take the same path from the checkpoint on).
   void reset();
+  void set_policy(const AmgPolicy& p) {
+    policy_ = p;
+    reset();
+  }
+  [[nodiscard]] const AmgPolicy& policy() const { return policy_; }
   /// Solves so far that set up a hierarchy, and solves in all (for the run summary).
   [[nodiscard]] long setups() const { return setups_; }
   [[nodiscard]] long solves() const { return solves_; }
@@ -85,6 +105,7 @@ class AmgHierarchy {
                                    const Eigen::VectorXd&, Eigen::VectorXd&, const AmgOptions&,
                                    const std::vector<std::int64_t>&, AmgHierarchy&);
   std::unique_ptr<Impl> impl_;
+  AmgPolicy policy_;
   long setups_ = 0;
   long solves_ = 0;
 };

@@ -107,6 +107,8 @@ class PpeSolver {
   /// The next solve sets up a fresh AMG hierarchy (at a checkpoint and a restart, so that a
   /// resumed run repeats the uninterrupted one).
   void reset_hierarchy() { amg_.reset(); }
+  /// How the AMG hierarchy of the row-id solves is built and kept (amg_pcg).
+  void set_amg_policy(const AmgPolicy& p) { amg_.set_policy(p); }
   /// AMG set-ups and solves so far (amg_pcg; both 0 otherwise).
   [[nodiscard]] long amg_setups() const { return amg_.setups(); }
   [[nodiscard]] long amg_solves() const { return amg_.solves(); }

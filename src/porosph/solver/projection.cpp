@@ -150,7 +150,10 @@ ProjectionSolver::ProjectionSolver(SolverParams params)
       kernel_(p_.make_kernel()),
       skin_(0.5 * p_.h),
       grid_(p_.periodicity, kernel_support(kernel_) + skin_),
-      ppe_solver_(p_.ppe_solver, p_.ppe_tolerance, p_.ppe_max_iterations) {}
+      ppe_solver_(p_.ppe_solver, p_.ppe_tolerance, p_.ppe_max_iterations) {
+  ppe_solver_.set_amg_policy(p_.ppe_operator == PpeOperatorKind::shao_lo ? AmgPolicy::shao_lo()
+                                                                          : AmgPolicy::consistent());
+}
 
 Real ProjectionSolver::next_dt(const ParticleStore& ps) const {
   const Real u_max = max_over_fluid(ps, [&](std::size_t i) { return norm(ps.u[i]); });
@@ -441,11 +444,12 @@ void ProjectionSolver::consistent_projection(ParticleStore& ps, Real dt, StepSta
     ppe_x_[k] = ps.p[i] - (p_.hydrostatic_split ? p_.hydrostatic_pressure(ps.r[i]) : 0.0);
     volume[k] = ps.m[i] / ps.rho[i];
   }
-  // A fresh AMG hierarchy every step (no row ids): its set-up is a small part of a solve of
-  // the wide consistent stencil, and a kept one cost more iterations than it saved (Chan flume,
-  // first 0.3 s: 14.1 s against 11.7 s of solve; docs/performance.md).
+  // With amg_pcg: a fresh hierarchy every step from the lightly filtered matrix
+  // (AmgPolicy::consistent; a kept one cost more iterations than it saved on this wide stencil).
+  row_ids_.resize(static_cast<std::size_t>(nu));
+  for (std::size_t k = 0; k < row_ids_.size(); ++k) row_ids_[k] = ps.id[csys_.slot_of_unknown[k]];
   const PpeResult res =
-      ppe_solver_.solve(csys_.A, rhs, csys_.singular, nullptr, true, ppe_x_);
+      ppe_solver_.solve(csys_.A, rhs, csys_.singular, nullptr, true, ppe_x_, &row_ids_);
   st.ppe_iterations = res.iterations;
   st.ppe_residual = res.residual;
   st.ppe_singular = csys_.singular;

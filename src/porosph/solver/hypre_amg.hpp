@@ -51,12 +51,14 @@ AmgResult solve_boomeramg(const Eigen::SparseMatrix<double, Eigen::RowMajor>& A,
 /// unmatched rows) is symmetric positive definite, so PCG converges to the same tolerance as with
 /// a fresh hierarchy; only the iteration count pays for the age.
 ///
-/// Its V-cycle is the light one (one forward Gauss-Seidel sweep down, one backward up;
-/// hypre_amg.cpp, configure_amg): with the set-up paid once for several steps, cheap
-/// iterations win. On the 4 m x 3 m dam break (Shao & Lo, first 0.1 s) the solve phase took
-/// 2.1 s against 4.3 s with a fresh hierarchy and two symmetric sweeps each step.
+/// Its policy (AmgPolicy) says whether it is kept, which V-cycle it uses and how its matrix is
+/// filtered. For the Shao & Lo system it is kept with the light cycle (one forward Gauss-Seidel
+/// sweep down, one backward up; hypre_amg.cpp, configure_amg): with the set-up paid once for
+/// several steps, cheap iterations win. On the 4 m x 3 m dam break (first 0.1 s) the solve
+/// phase took 2.1 s against 4.3 s with a fresh hierarchy and two symmetric sweeps each step.
+/// The consistent system's wide stencil is better served by a fresh hierarchy each solve.
 ///
-/// When it is renewed: at the first solve, after reset(), when a solve needed more than
+/// When a kept one is renewed: at the first solve, after reset(), when a solve needed more than
 /// twice the iterations of the solve right after the last set-up (plus two), or after
 /// kMaxAge solves. Deterministic (iteration counts only), so runs repeat bit for bit.
 /// How AmgHierarchy builds and keeps its hierarchy; chosen per PPE operator by measurement

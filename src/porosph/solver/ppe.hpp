@@ -92,8 +92,9 @@ class PpeSolver {
       : kind_(kind), tol_(tolerance), max_it_(max_iterations) {}
 
   /// Solves sys in place of x (x: warm start in, solution out, one entry per row).
-  /// row_ids: the particle id of each row; with amg_pcg the AMG hierarchy is then kept over
-  /// solves while it serves (AmgHierarchy), otherwise it is set up afresh.
+  /// row_ids: the particle id of each row; with amg_pcg the solve then follows the AMG policy
+  /// (set_amg_policy: a hierarchy kept over solves, a filtered matrix); without them hypre's
+  /// own PCG runs with a fresh hierarchy of A.
   PpeResult solve(PpeSystem& sys, Eigen::VectorXd& x,
                   const std::vector<std::int64_t>* row_ids = nullptr);
 

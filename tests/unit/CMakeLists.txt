@@ -10,6 +10,7 @@ add_test(NAME vtk_readback
                  $<TARGET_FILE:porosph> ${CMAKE_CURRENT_BINARY_DIR}/vtk_readback)
 set_tests_properties(vtk_readback PROPERTIES LABELS unit)
 porosph_test(test_checkpoint test_checkpoint.cpp)
+porosph_test(test_checkpoint_amg test_checkpoint_amg.cpp NO_LEAK_CHECK)
 porosph_test(test_reliability test_reliability.cpp)
 # Exit codes, messages, diagnostic files and SIGINT + resume through the command line.
 add_test(NAME cli_reliability

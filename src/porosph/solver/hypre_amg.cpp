@@ -480,7 +480,8 @@ PcgOutcome pcg(const RowMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x,
   Eigen::VectorXd r(n), z(n), p(n), q(n);
   multiply(A, x, q);
   r = b - q;
-  const double threshold = tol * b.norm();
+  const double b_norm = b.norm();
+  const double threshold = tol * b_norm;
   PcgOutcome out;
   if (r.norm() <= threshold) {
     out.converged = true;
@@ -502,7 +503,7 @@ PcgOutcome pcg(const RowMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x,
       out.converged = true;
       break;
     }
-    if (!(rn < 1e6 * b.norm())) break;  // diverging (or not finite): give up at once
+    if (!(rn < 1e6 * b_norm)) break;  // diverging (or not finite): give up at once
     M.apply(r, z);
     const double rz_new = r.dot(z);
     p = z + (rz_new / rz) * p;

@@ -2,6 +2,7 @@
 // without periodic wrap; Periodicity's minimum image and wrap; CellGrid's checks; the cell order.
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -91,6 +92,33 @@ INSTANTIATE_TEST_SUITE_P(Periodicities, NeighborListTest,
                                            NeighborCase{"periodic_xy_equal", true, true, 1.0},
                                            NeighborCase{"periodic_xy_smaller", true, true, 1.7}),
                          [](const auto& param_info) { return param_info.param.name; });
+
+// Each thread lists its own range of particles; the joined list must not depend on how many
+// threads did the work (the pair sums of every operator run over it in this order).
+TEST(NeighborList, IsTheSameListInTheSameOrderOnAnyThreadCount) {
+  const Periodicity per = box(true, false);
+  const Real radius = 0.1;
+  const std::vector<VecD> r = particles(per, radius, 3000);
+  const CellGrid grid(per, radius);
+  const int threads_before = omp_get_max_threads();
+  omp_set_num_threads(1);
+  NeighborList one;
+  one.build(grid, per, r, radius);
+  for (const int nt : {2, 3, 7}) {
+    omp_set_num_threads(nt);
+    NeighborList many;
+    many.build(grid, per, r, radius);
+    many.build(grid, per, r, radius);  // the second build reuses the threads' buffers
+    ASSERT_EQ(many.total_pairs(), one.total_pairs()) << nt << " threads";
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      const auto a = one.of(i), b = many.of(i);
+      ASSERT_TRUE(std::equal(a.begin(), a.end(), b.begin(), b.end()))
+          << "particle " << i << ", " << nt << " threads";
+    }
+  }
+  omp_set_num_threads(threads_before);
+  EXPECT_GT(one.total_pairs(), 10 * r.size());
+}
 
 TEST(NeighborList, FindsPairAcrossSeamAtMinimumImageDistance) {
   const Periodicity per = box(true, true);

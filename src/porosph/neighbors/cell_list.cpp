@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <fmt/format.h>
+#include <omp.h>
 
 #include "porosph/core/error.hpp"
 
@@ -19,6 +20,20 @@ CellGrid::CellGrid(const Periodicity& per, Real cell_size) : per_(per) {
     }
     nc_[ku] = n;
     inv_size_[ku] = n / L;
+  }
+  cache_adjacency();
+}
+
+void CellGrid::cache_adjacency() {
+  const auto ncell = static_cast<std::size_t>(num_cells());
+  adj_start_.assign(ncell + 1, 0);
+  adj_.clear();
+  adj_.reserve(9 * ncell);
+  std::array<int, 9> out{};
+  for (std::size_t c = 0; c < ncell; ++c) {
+    const int na = adjacent(static_cast<int>(c), out);
+    adj_.insert(adj_.end(), out.begin(), out.begin() + na);
+    adj_start_[c + 1] = static_cast<std::int32_t>(adj_.size());
   }
 }
 
@@ -93,33 +108,57 @@ void NeighborList::build(const CellGrid& grid, const Periodicity& per, const std
   }
 
   const Real r2max = radius * radius;
-  auto visit = [&](std::size_t i, auto&& emit) {
-    std::array<int, 9> adj{};
-    const int na = grid.adjacent(cell[i], adj);
-    for (int a = 0; a < na; ++a) {
-      const auto c = static_cast<std::size_t>(adj[static_cast<std::size_t>(a)]);
-      for (std::int32_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
+  // Candidates are written unconditionally and kept by advancing the end: the test passes for
+  // about a third of them, a branch the processor cannot predict. `out` is storage with room
+  // for every candidate of a particle; `used` is how much of it holds the list.
+  auto visit = [&](std::size_t i, std::vector<std::int32_t>& out, std::size_t used) {
+    const VecD ri = r[i];
+    const auto self = static_cast<std::int32_t>(i);
+    const auto adj = grid.adjacent_cells(cell[i]);
+    std::size_t candidates = 0;
+    for (const std::int32_t c : adj)
+      candidates += static_cast<std::size_t>(cell_start_[static_cast<std::size_t>(c) + 1] -
+                                             cell_start_[static_cast<std::size_t>(c)]);
+    if (out.size() < used + candidates) out.resize(2 * (used + candidates));
+    std::int32_t* dst = out.data() + used;
+    std::size_t k = 0;
+    for (const std::int32_t c : adj) {
+      const auto cu = static_cast<std::size_t>(c);
+      for (std::int32_t s = cell_start_[cu]; s < cell_start_[cu + 1]; ++s) {
         const std::int32_t j = cell_particles_[static_cast<std::size_t>(s)];
-        if (static_cast<std::size_t>(j) == i) continue;
-        if (norm2(per.delta(r[i], r[static_cast<std::size_t>(j)])) < r2max) emit(j);
+        dst[k] = j;
+        const bool in = norm2(per.delta(ri, r[static_cast<std::size_t>(j)])) < r2max;
+        k += static_cast<std::size_t>(in & (j != self));
       }
     }
+    return used + k;
   };
 
-  // Two passes: count, then fill, both parallel over particles.
+  // One pass over the pairs: each thread lists a contiguous range of particles into its own
+  // buffer, then the buffers are copied into place, in particle order (the list is the same
+  // whatever the thread count).
   offsets_.assign(n + 1, 0);
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::int64_t cnt = 0;
-    visit(i, [&](std::int32_t) { ++cnt; });
-    offsets_[i + 1] = cnt;
-  }
-  for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] += offsets_[i];
-  indices_.resize(static_cast<std::size_t>(offsets_[n]));
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    auto k = static_cast<std::size_t>(offsets_[i]);
-    visit(i, [&](std::int32_t j) { indices_[k++] = j; });
+  thread_lists_.resize(static_cast<std::size_t>(std::max(1, omp_get_max_threads())));
+#pragma omp parallel
+  {
+    const auto nt = static_cast<std::size_t>(omp_get_num_threads());
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    const std::size_t lo = n * t / nt, hi = n * (t + 1) / nt;
+    std::vector<std::int32_t>& mine = thread_lists_[t];
+    std::size_t used = 0;
+    for (std::size_t i = lo; i < hi; ++i) {
+      const std::size_t end = visit(i, mine, used);
+      offsets_[i + 1] = static_cast<std::int64_t>(end - used);
+      used = end;
+    }
+#pragma omp barrier
+#pragma omp single
+    {
+      for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] += offsets_[i];
+      indices_.resize(static_cast<std::size_t>(offsets_[n]));
+    }
+    std::copy(mine.begin(), mine.begin() + static_cast<std::ptrdiff_t>(used),
+              indices_.begin() + static_cast<std::ptrdiff_t>(offsets_[lo]));
   }
 }
 

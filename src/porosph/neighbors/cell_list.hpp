@@ -1,6 +1,6 @@
 #pragma once
 // Cell-linked-list neighbour search (paper §3.3.4): square cells of side >= the search radius,
-// periodic cells wrapped, rebuilt every step. Produces a compressed (CSR) list of the neighbours
+// periodic cells wrapped. Produces a compressed (CSR) list of the neighbours
 // j != i with |r_ij| < radius, and the cell-sorted order used to reorder the particle store.
 
 #include <cstdint>
@@ -13,7 +13,7 @@ namespace porosph {
 
 class CellGrid {
  public:
-  CellGrid() = default;
+  CellGrid() { cache_adjacency(); }
   /// Cells of side >= cell_size covering the periodicity's domain. Throws InputError if a
   /// periodic axis is shorter than three cells (the 3x3 stencil would visit a cell twice).
   CellGrid(const Periodicity& per, Real cell_size);
@@ -23,11 +23,20 @@ class CellGrid {
   [[nodiscard]] std::array<int, 2> dims() const { return nc_; }
   /// The (up to 9) cells adjacent to cell c, itself included, wrapped along periodic axes.
   [[nodiscard]] int adjacent(int c, std::array<int, 9>& out) const;
+  /// The same cells as adjacent(), ascending, from a table made once with the grid.
+  [[nodiscard]] std::span<const std::int32_t> adjacent_cells(int c) const {
+    const auto k = static_cast<std::size_t>(c);
+    return {adj_.data() + adj_start_[k], adj_.data() + adj_start_[k + 1]};
+  }
 
  private:
+  void cache_adjacency();
+
   Periodicity per_;
   std::array<int, 2> nc_{1, 1};
   std::array<Real, 2> inv_size_{1, 1};
+  std::vector<std::int32_t> adj_start_;  ///< cell c's adjacent cells are adj_[adj_start_[c] ...]
+  std::vector<std::int32_t> adj_;
 };
 
 /// Cell-sorted order of the positions: new slot k holds old slot order[k] (a counting sort).
@@ -52,6 +61,7 @@ class NeighborList {
   std::vector<std::int32_t> indices_;
   std::vector<std::int32_t> cell_start_;
   std::vector<std::int32_t> cell_particles_;
+  std::vector<std::vector<std::int32_t>> thread_lists_;  ///< each thread's part, kept for reuse
   Real radius_ = 0;
 };
 

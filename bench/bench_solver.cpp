@@ -35,6 +35,11 @@
 //   cpu_pp_step           process CPU time (all threads, getrusage) per particle per step, ns;
 //                         on a shared machine wall time is inflated, this much less so (but it
 //                         counts OpenMP threads spinning at barriers)
+//
+// And one end-to-end run (issue 5 item 3): dambreak_4x3_fast/end_to_end/threads:t runs the
+// shipped cases/dambreak_4x3_fast.yaml (a 1 m x 2 m column in a 4 m x 3 m tank, dx = 0.01 m,
+// 0.5 s) through the runner, output included, into a temporary folder. Counters: wall_s, steps,
+// ppe_iters (mean per step, from the run's summary.json), ns_pp_step.
 
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
@@ -48,11 +53,13 @@
 #include <cstdlib>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "porosph/app/runner.hpp"
 #include "porosph/app/simulation.hpp"
 #include "porosph/core/log.hpp"
 #include "porosph/io/case_loader.hpp"
@@ -214,6 +221,44 @@ void add(const Config& c) {
       ->Unit(benchmark::kMillisecond);
 }
 
+/// The number after "key": in a summary.json (the runner writes one key per line).
+double json_number(const std::filesystem::path& file, const std::string& key) {
+  std::ifstream in(file);
+  std::string line;
+  const std::string tag = "\"" + key + "\":";
+  while (std::getline(in, line)) {
+    const auto at = line.find(tag);
+    if (at != std::string::npos) return std::atof(line.c_str() + at + tag.size());
+  }
+  return std::nan("");
+}
+
+void run_dambreak_4x3(benchmark::State& state, int threads) {
+  const CaseSpec spec = load_case(std::filesystem::path(POROSPH_SOURCE_DIR) / "cases" /
+                                  "dambreak_4x3_fast.yaml");
+  RunOptions opt;
+  opt.out_dir = std::filesystem::temp_directory_path() / "porosph_bench_dambreak_4x3_fast";
+  opt.overwrite = true;
+  opt.quiet = true;
+  opt.threads = threads;
+  RunResult res;
+  for (auto _ : state) {
+    res = run_case(spec, opt);
+    state.SetIterationTime(res.wall_seconds);
+  }
+  const std::filesystem::path summary = res.out_dir / "summary.json";
+  state.counters["wall_s"] = res.wall_seconds;
+  state.counters["steps"] = static_cast<double>(res.steps);
+  state.counters["ppe_iters"] = json_number(summary, "mean_ppe_iterations");
+  const double particles =
+      json_number(summary, "fluid_particles") + json_number(summary, "wall_particles");
+  state.counters["particles"] = particles;
+  state.counters["threads"] = threads;
+  state.counters["ns_pp_step"] = res.wall_seconds * 1e9 / (particles * static_cast<double>(res.steps));
+  std::error_code ec;
+  std::filesystem::remove_all(res.out_dir, ec);
+}
+
 /// Removes a flag of our own from argv; true if it was there.
 bool take_flag(int& argc, char** argv, const char* flag) {
   for (int i = 1; i < argc; ++i) {
@@ -264,6 +309,12 @@ int main(int argc, char** argv) {
       add({Problem::channel, "shao_lo", solver, 240000, 1, 2, 1});
     }
   }
+
+  benchmark::RegisterBenchmark(fmt::format("dambreak_4x3_fast/end_to_end/threads:{}", nthreads).c_str(),
+                               run_dambreak_4x3, nthreads)
+      ->UseManualTime()
+      ->Iterations(1)
+      ->Unit(benchmark::kSecond);
 
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

@@ -2,6 +2,7 @@ porosph_test(test_kernels test_kernels.cpp)
 porosph_test(test_neighbors test_neighbors.cpp)
 porosph_test(test_particles test_particles.cpp)
 porosph_test(test_ppe test_ppe.cpp NO_LEAK_CHECK)
+porosph_test(test_amg_cycle test_amg_cycle.cpp)
 porosph_test(test_case_loader test_case_loader.cpp)
 porosph_test(test_output test_output.cpp)
 # Reads the VTK files that test_output wrote back with VTK's own XML readers (python3-vtk9).

@@ -1,9 +1,13 @@
 #include "porosph/solver/hypre_amg.hpp"
 
+#include "porosph/solver/amg_cycle.hpp"
+
 #include <HYPRE.h>
 #include <HYPRE_krylov.h>
 #include <HYPRE_parcsr_ls.h>
+#include <_hypre_parcsr_ls.h>  // hypre_ParAMGData: the levels of a set-up hierarchy
 #include <_hypre_parcsr_mv.h>  // hypre_ParVectorLocalVector / hypre_VectorData: a vector's values
+#include <omp.h>
 #include <mpi.h>
 
 #include <algorithm>
@@ -314,6 +318,10 @@ struct AmgHierarchy::Impl {
   double* f_data = nullptr;
   double* u_data = nullptr;
   int rows = 0;
+  /// The light cycle, run by us over hypre's levels with the finest one threaded (then the
+  /// hypre objects above are released); null: hypre's own cycle.
+  std::unique_ptr<ThreadedVCycle> cycle;
+  mutable Eigen::VectorXd f_own, u_own;  ///< its right-hand side and solution
   std::vector<std::int32_t> row_of_id;  ///< particle id -> row of that matrix, -1 if none
   int fresh_iterations = -1;  ///< iterations of the solve right after the set-up
   int age = 0;                ///< solves with this hierarchy so far
@@ -406,6 +414,38 @@ RowMatrix filtered_for_amg(const RowMatrix& A, double theta) {
   return F;
 }
 
+/// A one-rank ParCSR matrix as an Eigen one (every column is in its diagonal block).
+RowMatrix from_hypre(hypre_ParCSRMatrix* M) {
+  hypre_CSRMatrix* d = hypre_ParCSRMatrixDiag(M);
+  if (hypre_CSRMatrixNumNonzeros(hypre_ParCSRMatrixOffd(M)) != 0)
+    throw std::runtime_error("hypre AMG: a level has off-processor columns on one rank");
+  const HYPRE_Int n = hypre_CSRMatrixNumRows(d);
+  const HYPRE_Int* I = hypre_CSRMatrixI(d);
+  const HYPRE_Int* J = hypre_CSRMatrixJ(d);
+  const HYPRE_Real* a = hypre_CSRMatrixData(d);
+  std::vector<Eigen::Triplet<double>> t;
+  t.reserve(static_cast<std::size_t>(I[n]));
+  for (HYPRE_Int i = 0; i < n; ++i)
+    for (HYPRE_Int e = I[i]; e < I[i + 1]; ++e) t.emplace_back(i, J[e], a[e]);
+  RowMatrix out(n, hypre_CSRMatrixNumCols(d));
+  out.setFromTriplets(t.begin(), t.end());
+  return out;
+}
+
+/// Our threaded cycle over the levels of a set-up BoomerAMG hierarchy; level 0 is `A0`, the
+/// matrix it was set up for.
+std::unique_ptr<ThreadedVCycle> threaded_cycle(HYPRE_Solver amg, RowMatrix A0) {
+  auto* data = reinterpret_cast<hypre_ParAMGData*>(amg);
+  const int levels = hypre_ParAMGDataNumLevels(data);
+  hypre_ParCSRMatrix** A = hypre_ParAMGDataAArray(data);
+  hypre_ParCSRMatrix** P = hypre_ParAMGDataPArray(data);
+  std::vector<RowMatrix> As, Ps;
+  As.push_back(std::move(A0));
+  for (int l = 1; l < levels; ++l) As.push_back(from_hypre(A[l]));
+  for (int l = 0; l + 1 < levels; ++l) Ps.push_back(from_hypre(P[l]));
+  return std::make_unique<ThreadedVCycle>(std::move(As), std::move(Ps), omp_get_max_threads());
+}
+
 /// A fresh hierarchy for A, its rows named by row_ids.
 std::unique_ptr<AmgHierarchy::Impl> set_up(const RowMatrix& A,
                                           const std::vector<std::int64_t>& row_ids,
@@ -413,11 +453,11 @@ std::unique_ptr<AmgHierarchy::Impl> set_up(const RowMatrix& A,
   auto h = std::make_unique<AmgHierarchy::Impl>();
   h->rows = static_cast<int>(A.rows());
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(A.rows());
-  if (policy.filter > 0) {
-    copy_matrix(filtered_for_amg(A, policy.filter), h->A);
-  } else {
-    copy_matrix(A, h->A);
-  }
+  const bool own_cycle = policy.light_cycle;
+  RowMatrix filtered;
+  if (policy.filter > 0) filtered = filtered_for_amg(A, policy.filter);
+  const RowMatrix& A_amg = policy.filter > 0 ? filtered : A;
+  copy_matrix(A_amg, h->A);
   copy_vector(zero, h->f);
   copy_vector(zero, h->u);
   check(HYPRE_IJMatrixGetObject(h->A.m, reinterpret_cast<void**>(&h->pA)), "IJMatrixGetObject");
@@ -428,6 +468,16 @@ std::unique_ptr<AmgHierarchy::Impl> set_up(const RowMatrix& A,
   check(HYPRE_BoomerAMGCreate(&h->amg.s), "BoomerAMGCreate");
   configure_amg(h->amg.s, false, policy.light_cycle);
   check(HYPRE_BoomerAMGSetup(h->amg.s, h->pA, h->pf, h->pu), "BoomerAMGSetup");
+  if (own_cycle) {
+    h->cycle = threaded_cycle(h->amg.s, policy.filter > 0 ? std::move(filtered) : A);
+    h->f_own.resize(h->rows);
+    h->u_own.resize(h->rows);
+    HYPRE_BoomerAMGDestroy(h->amg.s);
+    h->amg.s = nullptr;
+    HYPRE_IJMatrixDestroy(h->A.m);
+    h->A.m = nullptr;
+    h->pA = nullptr;
+  }
   const std::int64_t max_id =
       row_ids.empty() ? -1 : *std::max_element(row_ids.begin(), row_ids.end());
   h->row_of_id.assign(static_cast<std::size_t>(max_id + 1), -1);
@@ -454,6 +504,18 @@ struct MatchedPreconditioner {
   }
 
   void apply(const Eigen::VectorXd& r, Eigen::VectorXd& z) const {
+    if (h.cycle) {
+      h.f_own.setZero();
+      const auto n = static_cast<Eigen::Index>(row.size());
+      for (Eigen::Index k = 0; k < n; ++k)
+        if (row[static_cast<std::size_t>(k)] >= 0) h.f_own[row[static_cast<std::size_t>(k)]] = r[k];
+      h.cycle->apply(h.f_own, h.u_own);
+      for (Eigen::Index k = 0; k < n; ++k) {
+        const std::int32_t o = row[static_cast<std::size_t>(k)];
+        z[k] = o >= 0 ? h.u_own[o] : dinv[k] * r[k];
+      }
+      return;
+    }
     std::fill(h.f_data, h.f_data + h.rows, 0.0);
     std::fill(h.u_data, h.u_data + h.rows, 0.0);
     const auto n = static_cast<Eigen::Index>(row.size());

@@ -38,8 +38,8 @@
 //
 // And one end-to-end run (issue 5 item 3): dambreak_4x3_fast/end_to_end/threads:t runs the
 // shipped cases/dambreak_4x3_fast.yaml (a 1 m x 2 m column in a 4 m x 3 m tank, dx = 0.01 m,
-// 0.5 s) through the runner, output included, into a temporary folder. Counters: wall_s, steps,
-// ppe_iters (mean per step, from the run's summary.json), ns_pp_step.
+// 0.5 s) through the runner, output included, into a temporary folder. Counters as above, the
+// phases from the run's summary.json; steps_s is the run's wall time, steps its step count.
 
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
@@ -207,6 +207,7 @@ void run_case(benchmark::State& state, Config c) {
   state.counters["rss_pp"] = hwm / particles;
   state.counters["rss_delta_pp"] = (hwm - rss_before) / particles;
   state.counters["steps_s"] = wall;
+  state.counters["steps"] = static_cast<double>(steps);
   state.counters["cpu_pp_step"] = cpu * per;
   state.SetLabel(fmt::format("{} fluid + {} wall, dx {} m", static_cast<long>(fluid),
                              static_cast<long>(particles - fluid), kDx));
@@ -241,20 +242,39 @@ void run_dambreak_4x3(benchmark::State& state, int threads) {
   opt.overwrite = true;
   opt.quiet = true;
   opt.threads = threads;
+  reset_peak_rss();
+  const double rss_before = proc_status_bytes("VmRSS");
   RunResult res;
+  const double cpu0 = process_cpu_seconds();
   for (auto _ : state) {
     res = run_case(spec, opt);
     state.SetIterationTime(res.wall_seconds);
   }
+  const double cpu = process_cpu_seconds() - cpu0;
   const std::filesystem::path summary = res.out_dir / "summary.json";
-  state.counters["wall_s"] = res.wall_seconds;
-  state.counters["steps"] = static_cast<double>(res.steps);
-  state.counters["ppe_iters"] = json_number(summary, "mean_ppe_iterations");
   const double particles =
       json_number(summary, "fluid_particles") + json_number(summary, "wall_particles");
+  const double per = 1e9 / (particles * static_cast<double>(res.steps));
+  // The same counters as the step benchmarks (the CSV needs them in every row): the phases
+  // from the run's summary.json; one list rebuild and the unknowns are not measured here.
+  state.counters["ns_pp_step"] = res.wall_seconds * per;
+  for (int p = 0; p < static_cast<int>(Phase::output); ++p) {
+    const std::string name(kPhaseNames[static_cast<std::size_t>(p)]);
+    state.counters[fmt::format("ns_pp_{}", name)] = json_number(summary, name) * per;
+  }
+  state.counters["ns_pp_rebuild"] = std::nan("");
+  state.counters["ppe_iters"] = json_number(summary, "mean_ppe_iterations");
   state.counters["particles"] = particles;
+  state.counters["fluid"] = json_number(summary, "fluid_particles");
+  state.counters["unknowns"] = std::nan("");
   state.counters["threads"] = threads;
-  state.counters["ns_pp_step"] = res.wall_seconds * 1e9 / (particles * static_cast<double>(res.steps));
+  const double hwm = proc_status_bytes("VmHWM");
+  state.counters["rss_pp"] = hwm / particles;
+  state.counters["rss_delta_pp"] = (hwm - rss_before) / particles;
+  state.counters["steps_s"] = res.wall_seconds;
+  state.counters["steps"] = static_cast<double>(res.steps);
+  state.counters["cpu_pp_step"] = cpu * per;
+  state.SetLabel("cases/dambreak_4x3_fast.yaml, 0.5 s, output included");
   std::error_code ec;
   std::filesystem::remove_all(res.out_dir, ec);
 }

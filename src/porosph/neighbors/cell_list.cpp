@@ -108,21 +108,20 @@ void NeighborList::build(const CellGrid& grid, const Periodicity& per, const std
   }
 
   const Real r2max = radius * radius;
+  auto candidates_of = [&](std::size_t i) {
+    std::size_t c = 0;
+    for (const std::int32_t a : grid.adjacent_cells(cell[i]))
+      c += static_cast<std::size_t>(cell_start_[static_cast<std::size_t>(a) + 1] -
+                                    cell_start_[static_cast<std::size_t>(a)]);
+    return c;
+  };
   // Candidates are written unconditionally and kept by advancing the end: the test passes for
-  // about a third of them, a branch the processor cannot predict. `out` is storage with room
-  // for every candidate of a particle; `used` is how much of it holds the list.
-  auto visit = [&](std::size_t i, std::vector<std::int32_t>& out, std::size_t used) {
+  // about a third of them, a branch the processor cannot predict. Returns the neighbour count.
+  auto visit = [&](std::size_t i, std::int32_t* dst) {
     const VecD ri = r[i];
     const auto self = static_cast<std::int32_t>(i);
-    const auto adj = grid.adjacent_cells(cell[i]);
-    std::size_t candidates = 0;
-    for (const std::int32_t c : adj)
-      candidates += static_cast<std::size_t>(cell_start_[static_cast<std::size_t>(c) + 1] -
-                                             cell_start_[static_cast<std::size_t>(c)]);
-    if (out.size() < used + candidates) out.resize(2 * (used + candidates));
-    std::int32_t* dst = out.data() + used;
     std::size_t k = 0;
-    for (const std::int32_t c : adj) {
+    for (const std::int32_t c : grid.adjacent_cells(cell[i])) {
       const auto cu = static_cast<std::size_t>(c);
       for (std::int32_t s = cell_start_[cu]; s < cell_start_[cu + 1]; ++s) {
         const std::int32_t j = cell_particles_[static_cast<std::size_t>(s)];
@@ -131,35 +130,39 @@ void NeighborList::build(const CellGrid& grid, const Periodicity& per, const std
         k += static_cast<std::size_t>(in & (j != self));
       }
     }
-    return used + k;
+    return k;
   };
 
   // One pass over the pairs: each thread lists a contiguous range of particles into its own
-  // buffer, then the buffers are copied into place, in particle order (the list is the same
-  // whatever the thread count).
+  // segment (kept from build to build). The list and its order are the same whatever the
+  // thread count.
   offsets_.assign(n + 1, 0);
-  thread_lists_.resize(static_cast<std::size_t>(std::max(1, omp_get_max_threads())));
+  first_.resize(n);
+  segments_.resize(static_cast<std::size_t>(std::max(1, omp_get_max_threads())));
 #pragma omp parallel
   {
     const auto nt = static_cast<std::size_t>(omp_get_num_threads());
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
     const std::size_t lo = n * t / nt, hi = n * (t + 1) / nt;
-    std::vector<std::int32_t>& mine = thread_lists_[t];
+    Segment& mine = segments_[t];
+    std::size_t bound = 0;
+    for (std::size_t i = lo; i < hi; ++i) bound += candidates_of(i);
+    if (mine.capacity < bound) {  // grown with a margin, so not at every build of a moving flow
+      mine.data.reset();
+      mine.capacity = bound + bound / 8;
+      mine.data.reset(new std::int32_t[mine.capacity]);  // uninitialised on purpose (Segment)
+    }
     std::size_t used = 0;
     for (std::size_t i = lo; i < hi; ++i) {
-      const std::size_t end = visit(i, mine, used);
-      offsets_[i + 1] = static_cast<std::int64_t>(end - used);
-      used = end;
+      first_[i] = mine.data.get() + used;
+      const std::size_t k = visit(i, mine.data.get() + used);
+      offsets_[i + 1] = static_cast<std::int64_t>(k);
+      used += k;
     }
-#pragma omp barrier
-#pragma omp single
-    {
-      for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] += offsets_[i];
-      indices_.resize(static_cast<std::size_t>(offsets_[n]));
-    }
-    std::copy(mine.begin(), mine.begin() + static_cast<std::ptrdiff_t>(used),
-              indices_.begin() + static_cast<std::ptrdiff_t>(offsets_[lo]));
+    if (t == 0)
+      for (std::size_t s = nt; s < segments_.size(); ++s) segments_[s] = Segment{};
   }
+  for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] += offsets_[i];
 }
 
 }  // namespace porosph

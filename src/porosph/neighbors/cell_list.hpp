@@ -4,6 +4,7 @@
 // j != i with |r_ij| < radius, and the cell-sorted order used to reorder the particle store.
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -50,18 +51,29 @@ class NeighborList {
              Real radius);
 
   [[nodiscard]] std::span<const std::int32_t> of(std::size_t i) const {
-    return {indices_.data() + offsets_[i], indices_.data() + offsets_[i + 1]};
+    return {first_[i], static_cast<std::size_t>(offsets_[i + 1] - offsets_[i])};
   }
   [[nodiscard]] std::size_t size() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
-  [[nodiscard]] std::size_t total_pairs() const { return indices_.size(); }
+  [[nodiscard]] std::size_t total_pairs() const {
+    return offsets_.empty() ? 0 : static_cast<std::size_t>(offsets_.back());
+  }
   [[nodiscard]] Real radius() const { return radius_; }
 
  private:
+  /// The list is held in one segment per thread (the particles that thread listed, in order):
+  /// particle i's neighbours are the offsets_[i + 1] - offsets_[i] entries from first_[i].
+  /// Not joining the segments saves a copy of the list in time and in peak memory. A segment
+  /// has room for every candidate pair of its particles (about three times the list) but is
+  /// left uninitialised: only the pages that the list is written to become resident.
+  struct Segment {
+    std::unique_ptr<std::int32_t[]> data;
+    std::size_t capacity = 0;
+  };
   std::vector<std::int64_t> offsets_;
-  std::vector<std::int32_t> indices_;
+  std::vector<const std::int32_t*> first_;
+  std::vector<Segment> segments_;
   std::vector<std::int32_t> cell_start_;
   std::vector<std::int32_t> cell_particles_;
-  std::vector<std::vector<std::int32_t>> thread_lists_;  ///< each thread's part, kept for reuse
   Real radius_ = 0;
 };
 

@@ -414,7 +414,8 @@ RowMatrix filtered_for_amg(const RowMatrix& A, double theta) {
   return F;
 }
 
-/// A one-rank ParCSR matrix as an Eigen one (every column is in its diagonal block).
+/// A one-rank ParCSR matrix as an Eigen one (every column is in its diagonal block), columns
+/// ascending within a row (hypre puts the diagonal first).
 RowMatrix from_hypre(hypre_ParCSRMatrix* M) {
   hypre_CSRMatrix* d = hypre_ParCSRMatrixDiag(M);
   if (hypre_CSRMatrixNumNonzeros(hypre_ParCSRMatrixOffd(M)) != 0)
@@ -423,27 +424,47 @@ RowMatrix from_hypre(hypre_ParCSRMatrix* M) {
   const HYPRE_Int* I = hypre_CSRMatrixI(d);
   const HYPRE_Int* J = hypre_CSRMatrixJ(d);
   const HYPRE_Real* a = hypre_CSRMatrixData(d);
-  std::vector<Eigen::Triplet<double>> t;
-  t.reserve(static_cast<std::size_t>(I[n]));
-  for (HYPRE_Int i = 0; i < n; ++i)
-    for (HYPRE_Int e = I[i]; e < I[i + 1]; ++e) t.emplace_back(i, J[e], a[e]);
   RowMatrix out(n, hypre_CSRMatrixNumCols(d));
-  out.setFromTriplets(t.begin(), t.end());
+  out.resizeNonZeros(I[n]);
+  int* outer = out.outerIndexPtr();
+  int* inner = out.innerIndexPtr();
+  double* val = out.valuePtr();
+  for (HYPRE_Int i = 0; i <= n; ++i) outer[i] = I[i];
+  for (HYPRE_Int i = 0; i < n; ++i) {
+    for (HYPRE_Int e = I[i]; e < I[i + 1]; ++e) {  // insertion sort of the row
+      HYPRE_Int k = e;
+      for (; k > I[i] && inner[k - 1] > J[e]; --k) {
+        inner[k] = inner[k - 1];
+        val[k] = val[k - 1];
+      }
+      inner[k] = J[e];
+      val[k] = a[e];
+    }
+  }
   return out;
 }
 
-/// Our threaded cycle over the levels of a set-up BoomerAMG hierarchy; level 0 is `A0`, the
-/// matrix it was set up for.
-std::unique_ptr<ThreadedVCycle> threaded_cycle(HYPRE_Solver amg, RowMatrix A0) {
-  auto* data = reinterpret_cast<hypre_ParAMGData*>(amg);
+/// Our threaded cycle over the levels of the set-up BoomerAMG hierarchy in h, which it then
+/// releases: the coarse levels and interpolations are copied, the solver destroyed, and only
+/// then the finest matrix copied out of the IJ matrix, so that at no time are three copies of
+/// the finest matrix held.
+void take_threaded_cycle(AmgHierarchy::Impl& h) {
+  auto* data = reinterpret_cast<hypre_ParAMGData*>(h.amg.s);
   const int levels = hypre_ParAMGDataNumLevels(data);
   hypre_ParCSRMatrix** A = hypre_ParAMGDataAArray(data);
   hypre_ParCSRMatrix** P = hypre_ParAMGDataPArray(data);
-  std::vector<RowMatrix> As, Ps;
-  As.push_back(std::move(A0));
+  std::vector<RowMatrix> As(1), Ps;
   for (int l = 1; l < levels; ++l) As.push_back(from_hypre(A[l]));
   for (int l = 0; l + 1 < levels; ++l) Ps.push_back(from_hypre(P[l]));
-  return std::make_unique<ThreadedVCycle>(std::move(As), std::move(Ps), omp_get_max_threads());
+  HYPRE_BoomerAMGDestroy(h.amg.s);  // level 0 is the IJ matrix's, not the solver's
+  h.amg.s = nullptr;
+  As[0] = from_hypre(h.pA);
+  HYPRE_IJMatrixDestroy(h.A.m);
+  h.A.m = nullptr;
+  h.pA = nullptr;
+  h.cycle = std::make_unique<ThreadedVCycle>(std::move(As), std::move(Ps), omp_get_max_threads());
+  h.f_own.resize(h.rows);
+  h.u_own.resize(h.rows);
 }
 
 /// A fresh hierarchy for A, its rows named by row_ids.
@@ -454,10 +475,11 @@ std::unique_ptr<AmgHierarchy::Impl> set_up(const RowMatrix& A,
   h->rows = static_cast<int>(A.rows());
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(A.rows());
   const bool own_cycle = policy.light_cycle;
-  RowMatrix filtered;
-  if (policy.filter > 0) filtered = filtered_for_amg(A, policy.filter);
-  const RowMatrix& A_amg = policy.filter > 0 ? filtered : A;
-  copy_matrix(A_amg, h->A);
+  if (policy.filter > 0) {
+    copy_matrix(filtered_for_amg(A, policy.filter), h->A);
+  } else {
+    copy_matrix(A, h->A);
+  }
   copy_vector(zero, h->f);
   copy_vector(zero, h->u);
   check(HYPRE_IJMatrixGetObject(h->A.m, reinterpret_cast<void**>(&h->pA)), "IJMatrixGetObject");
@@ -468,16 +490,7 @@ std::unique_ptr<AmgHierarchy::Impl> set_up(const RowMatrix& A,
   check(HYPRE_BoomerAMGCreate(&h->amg.s), "BoomerAMGCreate");
   configure_amg(h->amg.s, false, policy.light_cycle);
   check(HYPRE_BoomerAMGSetup(h->amg.s, h->pA, h->pf, h->pu), "BoomerAMGSetup");
-  if (own_cycle) {
-    h->cycle = threaded_cycle(h->amg.s, policy.filter > 0 ? std::move(filtered) : A);
-    h->f_own.resize(h->rows);
-    h->u_own.resize(h->rows);
-    HYPRE_BoomerAMGDestroy(h->amg.s);
-    h->amg.s = nullptr;
-    HYPRE_IJMatrixDestroy(h->A.m);
-    h->A.m = nullptr;
-    h->pA = nullptr;
-  }
+  if (own_cycle) take_threaded_cycle(*h);
   const std::int64_t max_id =
       row_ids.empty() ? -1 : *std::max_element(row_ids.begin(), row_ids.end());
   h->row_of_id.assign(static_cast<std::size_t>(max_id + 1), -1);
@@ -612,6 +625,7 @@ AmgResult solve_boomeramg(const RowMatrix& A_in, const Eigen::VectorXd& b, Eigen
     const AmgPolicy& policy = hier.policy_;
     const bool fresh = !policy.keep || !h || h->renew || h->age >= AmgHierarchy::kMaxAge;
     if (fresh) {
+      h.reset();  // the old hierarchy goes before the new one is built (peak memory)
       h = set_up(A, row_ids, policy);
       ++hier.setups_;
     }

@@ -23,7 +23,8 @@
 //                         predictor, density (density summation + free surface), ppe_assembly,
 //                         ppe_solve (consistent: right-hand side, solve and velocity update),
 //                         corrector (shao_lo only)
-//   ns_pp_rebuild         one neighbour-list build on its own (after the timed steps), ns per
+//   ns_pp_rebuild         one neighbour-list build on its own (the second of two after the
+//                         timed steps), ns per
 //                         particle: the list serves until a particle has moved half the skin,
 //                         so ns_pp_neighbors is the rebuild cost spread over the steps it served
 //   ppe_iters             PPE iterations per step
@@ -185,7 +186,10 @@ void run_case(benchmark::State& state, Config c) {
   }
   const double cpu = process_cpu_seconds() - cpu0;
   // The list serves several steps (until a particle moved half the skin; a still tank may not
-  // rebuild in the timed steps at all), so the rebuild is also timed once on its own.
+  // rebuild in the timed steps at all), so the rebuild is also timed once on its own: the
+  // second of two, as in a run (the first may still grow the list's segments, sized when the
+  // list was first built on the store before its cell sort).
+  sim.solver().refresh_neighbors(sim.particles());
   const auto tr = std::chrono::steady_clock::now();
   sim.solver().refresh_neighbors(sim.particles());
   const double rebuild = std::chrono::duration<double>(std::chrono::steady_clock::now() - tr).count();

@@ -9,10 +9,15 @@
 # after 29 steps and 0.06 s). Against 0.2 and 1 ms: 642 steps instead of 834, and the worst
 # surge-front error against Koshizuka & Oka moves from 15.26 % to 15.42 %.
 #
-# Measured (2026-12-13 18:13 UTC, the project's 2-core machine, `porosph run
-# cases/dambreak_4x3_fast.yaml --threads 2`): 642 steps, 17.9 PPE iterations a step, 27.1 s of
-# wall time (45.4 s on one thread). The issue's target is 30 s. The default consistent operator
-# with CG needs about 0.9 s a step on this case: over 12 minutes.
+# PPE tolerance 1e-4 (the default is 1e-5): 14.2 iterations a step instead of 17.9, and the run
+# does not change: front error 15.44 % against 15.42 %, volume change at 0.5 s
+# -0.479 % with both, kinetic energy at 0.5 s 10,594.7 against 10,593.5 J/m.
+#
+# Measured (2026-12-13 18:55-19:00 UTC, the project's 2-core machine, `porosph run
+# cases/dambreak_4x3_fast.yaml --threads 2`): 643 steps, 14.2 PPE iterations a step, 24.7 and
+# 29.0 s of wall time in two runs of the same binary (the machine's spread that evening). The
+# issue's target is 30 s. The default consistent operator with CG needs about 0.9 s a step on
+# this case: over 12 minutes.
 #
 # The price is accuracy: the surge front runs ahead of the experiments. Relative front error
 # for T* = t sqrt(2 g / a) up to 2.2: 15.4 % at worst and 9.9 % RMS against Koshizuka & Oka
@@ -26,7 +31,7 @@ numerics:
   h_over_dx: 1.3
   cfl: 0.25
   dt_max: 2.0e-3
-  ppe: {operator: shao_lo, solver: amg_pcg}
+  ppe: {operator: shao_lo, solver: amg_pcg, tolerance: 1.0e-4}
 fluid:
   - box: {min: [0, 0], max: [1.0, 2.0]}
 walls:

@@ -391,5 +391,40 @@ TEST(PpeAmg, KeptHierarchyServesAMovedReorderedSystem) {
   EXPECT_EQ(kept.amg_solves(), 4);
 }
 
+// The kept hierarchy's cycle is ours (solver/amg_cycle), with its finest level split between the
+// threads once the system has 4096 rows or more. On 10,000 unknowns and 3 threads (3 blocks of
+// the hybrid smoother) it must still solve to the tolerance, agree with a fresh hypre solve,
+// and need at most 1.5x the iterations of the one-block cycle.
+TEST(PpeAmg, KeptHierarchyOnThreeThreadsSolvesAsOnOne) {
+  const Real dx = 0.01, h = 1.3 * dx, rho0 = 1000.0, tol = 1e-8;
+  auto p_exact = [](const VecD& x) { return 1000.0 * (1.0 + x[0] * x[0] + 0.5 * x[1]); };
+  Lattice L = make_lattice(dx, 3, rho0, p_exact);
+  PpeSystem s = shao_lo_system(L, h, 2.0);
+  ASSERT_GE(s.A.rows(), 4096);
+  const std::vector<std::int64_t> ids = ids_of_rows(L, s);
+  const Eigen::VectorXd b = s.rhs;
+  const int threads_before = omp_get_max_threads();
+  int iterations[2] = {0, 0};
+  Eigen::VectorXd x[2];
+  for (const int k : {0, 1}) {
+    omp_set_num_threads(k == 0 ? 1 : 3);
+    PpeSolver kept(PpeSolverKind::amg_pcg, tol, 5000);
+    PpeSystem sk = s;
+    x[k] = Eigen::VectorXd::Zero(s.A.rows());
+    const PpeResult r = kept.solve(sk, x[k], &ids);
+    ASSERT_TRUE(r.converged) << (k == 0 ? 1 : 3) << " threads";
+    EXPECT_LE((b - s.A * x[k]).norm(), 1.01 * tol * b.norm());
+    iterations[k] = r.iterations;
+  }
+  omp_set_num_threads(threads_before);
+  EXPECT_LE(iterations[1], 1.5 * iterations[0] + 1)
+      << iterations[1] << " iterations on 3 threads, " << iterations[0] << " on 1";
+  Eigen::VectorXd x_fresh = Eigen::VectorXd::Zero(s.A.rows());
+  PpeSystem s_copy = s;
+  ASSERT_TRUE(PpeSolver(PpeSolverKind::amg_pcg, tol, 5000).solve(s_copy, x_fresh).converged);
+  for (const int k : {0, 1})
+    EXPECT_LE((s.A * (x[k] - x_fresh)).norm(), 2.02 * tol * b.norm());
+}
+
 }  // namespace
 }  // namespace porosph

@@ -120,6 +120,36 @@ TEST(NeighborList, IsTheSameListInTheSameOrderOnAnyThreadCount) {
   EXPECT_GT(one.total_pairs(), 10 * r.size());
 }
 
+// The list is kept between builds in storage sized for the first one; when the particles crowd
+// together (here: 2000 particles squeezed into a tenth of the box, about ten times the
+// neighbours) it must grow and still hold exactly the brute-force pairs.
+TEST(NeighborList, GrowsWhenTheParticlesCrowdTogether) {
+  const Periodicity per = box(false, false);
+  const Real radius = 0.1;
+  std::vector<VecD> r = particles(per, radius, 2000);
+  const CellGrid grid(per, radius);
+  NeighborList list;
+  list.build(grid, per, r, radius);
+  const std::size_t spread_pairs = list.total_pairs();
+  for (VecD& x : r) x = per.lo + 0.3 * (x - per.lo);
+  for (const int nt : {1, 2}) {
+    const int threads_before = omp_get_max_threads();
+    omp_set_num_threads(nt);
+    list.build(grid, per, r, radius);
+    omp_set_num_threads(threads_before);
+    const auto expected = brute_force(per, r, radius);
+    std::size_t pairs = 0;
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      std::vector<std::int32_t> got(list.of(i).begin(), list.of(i).end());
+      std::sort(got.begin(), got.end());
+      ASSERT_EQ(got, expected[i]) << "particle " << i << ", " << nt << " threads";
+      pairs += expected[i].size();
+    }
+    EXPECT_EQ(list.total_pairs(), pairs);
+    EXPECT_GT(pairs, 5 * spread_pairs);
+  }
+}
+
 TEST(NeighborList, FindsPairAcrossSeamAtMinimumImageDistance) {
   const Periodicity per = box(true, true);
   const Real radius = 0.1;

@@ -145,19 +145,32 @@ void NeighborList::build(const CellGrid& grid, const Periodicity& per, const std
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
     const std::size_t lo = n * t / nt, hi = n * (t + 1) / nt;
     Segment& mine = segments_[t];
-    std::size_t bound = 0;
-    for (std::size_t i = lo; i < hi; ++i) bound += candidates_of(i);
-    if (mine.capacity < bound) {  // grown with a margin, so not at every build of a moving flow
-      mine.data.reset();
-      mine.capacity = bound + bound / 8;
-      mine.data.reset(new std::int32_t[mine.capacity]);  // uninitialised on purpose (Segment)
+    // A new segment starts at 0.4 of its candidate bound (a disc of radius r over the 3 x 3
+    // cells of side >= r holds at most pi / 9 = 0.35 of them); it grows by half when full.
+    if (mine.capacity == 0) {
+      std::size_t bound = 0;
+      for (std::size_t i = lo; i < hi; ++i) bound += candidates_of(i);
+      mine.capacity = std::max<std::size_t>(1024, bound * 2 / 5);
+      mine.data.reset(new std::int32_t[mine.capacity]);
     }
     std::size_t used = 0;
     for (std::size_t i = lo; i < hi; ++i) {
-      first_[i] = mine.data.get() + used;
+      const std::size_t need = used + candidates_of(i);
+      if (need > mine.capacity) {
+        const std::size_t cap = std::max(need, mine.capacity + mine.capacity / 2);
+        std::unique_ptr<std::int32_t[]> grown(new std::int32_t[cap]);
+        std::copy(mine.data.get(), mine.data.get() + used, grown.get());
+        mine.data = std::move(grown);
+        mine.capacity = cap;
+      }
       const std::size_t k = visit(i, mine.data.get() + used);
       offsets_[i + 1] = static_cast<std::int64_t>(k);
       used += k;
+    }
+    std::size_t at = 0;  // pointers once the segment has stopped moving
+    for (std::size_t i = lo; i < hi; ++i) {
+      first_[i] = mine.data.get() + at;
+      at += static_cast<std::size_t>(offsets_[i + 1]);
     }
     if (t == 0)
       for (std::size_t s = nt; s < segments_.size(); ++s) segments_[s] = Segment{};

@@ -63,8 +63,9 @@ class NeighborList {
   /// The list is held in one segment per thread (the particles that thread listed, in order):
   /// particle i's neighbours are the offsets_[i + 1] - offsets_[i] entries from first_[i].
   /// Not joining the segments saves a copy of the list in time and in peak memory. A segment
-  /// has room for every candidate pair of its particles (about three times the list) but is
-  /// left uninitialised: only the pages that the list is written to become resident.
+  /// is not sized to every candidate pair of its particles (about three times the list): even
+  /// left unwritten, most of such a block became resident (0.17 KB a particle on the 240k
+  /// still tank, docs/performance.md), so it is sized near the list and grown when full.
   struct Segment {
     std::unique_ptr<std::int32_t[]> data;
     std::size_t capacity = 0;

@@ -145,6 +145,24 @@ TEST(ThreadedVCycle, PreconditionsPcgFarBetterThanJacobi) {
   }
 }
 
+// A row whose diagonal is zero (an isolated unknown of a filtered matrix) is not smoothed; the
+// others are, and the result stays finite and symmetric.
+TEST(ThreadedVCycle, LeavesARowWithoutDiagonalUnsmoothed) {
+  RowMatrix A = poisson(20);
+  for (RowMatrix::InnerIterator it(A, 0); it; ++it) it.valueRef() = 0.0;  // row 0 empty
+  for (int k = 0; k < A.rows(); ++k)
+    for (RowMatrix::InnerIterator it(A, k); it; ++it)
+      if (it.col() == 0) it.valueRef() = 0.0;  // and column 0: A stays symmetric
+  A.prune(0.0);
+  const ThreadedVCycle M({A, poisson(3)}, {RowMatrix(400, 9)}, 2);  // no coarse correction
+  const Eigen::VectorXd x = random_vector(400, 3), y = random_vector(400, 4);
+  const Eigen::VectorXd Mx = apply(M, x), My = apply(M, y);
+  ASSERT_TRUE(Mx.allFinite());
+  EXPECT_EQ(Mx[0], 0.0);
+  EXPECT_NEAR(y.dot(Mx), x.dot(My), 1e-12 * Mx.norm() * y.norm());
+  EXPECT_NE(Mx[1], 0.0);
+}
+
 TEST(ThreadedVCycle, RejectsLevelsThatDoNotFit) {
   const RowMatrix A0 = poisson(8);
   EXPECT_THROW(ThreadedVCycle({A0}, {aggregation(8)}, 1), std::invalid_argument);

@@ -67,8 +67,9 @@ ThreadedVCycle::ThreadedVCycle(std::vector<RowMatrix> A, std::vector<RowMatrix> 
             off_block += std::abs(val[e]);
           }
         }
-        if (!(d > 0)) throw std::invalid_argument("ThreadedVCycle: a diagonal is not positive");
-        lv.d_inv[i] = 1.0 / (d + off_block);
+        // A row without a positive diagonal (the filtered matrix of an isolated particle can
+        // lump every entry away) is left out of the smoothing, as hypre's relaxation does.
+        lv.d_inv[i] = d > 0 ? 1.0 / (d + off_block) : 0.0;
       }
     }
     lv.f.resize(n);

@@ -31,7 +31,7 @@ class ThreadedVCycle {
   using RowMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor>;
 
   /// A[0] the finest matrix, A[l + 1] = P[l]^T A[l] P[l] (so P.size() == A.size() - 1), all
-  /// symmetric with positive diagonals. `threads`: the blocks of a level with at least
+  /// symmetric; rows without a positive diagonal are not smoothed. `threads`: the blocks of a level with at least
   /// kThreadedRows rows (1: plain Gauss-Seidel everywhere).
   ThreadedVCycle(std::vector<RowMatrix> A, std::vector<RowMatrix> P, int threads);
 

@@ -18,21 +18,21 @@ std::vector<Eigen::Index> blocks_of(Eigen::Index n, int threads) {
   return start;
 }
 
-/// y = M x, rows in parallel when there are enough of them.
-void multiply(const RowMatrix& M, const Eigen::VectorXd& x, Eigen::VectorXd& y) {
+}  // namespace
+
+void multiply_rows(const ThreadedVCycle::RowMatrix& M, const Eigen::VectorXd& x,
+                   Eigen::VectorXd& y, Eigen::Index parallel_rows) {
   const int* outer = M.outerIndexPtr();
   const int* inner = M.innerIndexPtr();
   const double* val = M.valuePtr();
   const Eigen::Index n = M.rows();
-#pragma omp parallel for schedule(static) if (n >= ThreadedVCycle::kThreadedRows)
+#pragma omp parallel for schedule(static) if (n >= parallel_rows)
   for (Eigen::Index i = 0; i < n; ++i) {
     double s = 0;
     for (int e = outer[i]; e < outer[i + 1]; ++e) s += val[e] * x[inner[e]];
     y[i] = s;
   }
 }
-
-}  // namespace
 
 ThreadedVCycle::ThreadedVCycle(std::vector<RowMatrix> A, std::vector<RowMatrix> P, int threads) {
   if (A.empty() || P.size() + 1 != A.size())
@@ -136,12 +136,12 @@ void ThreadedVCycle::cycle(std::size_t l) const {
   }
   lv.u.setZero();
   sweep(lv, true);
-  multiply(lv.A, lv.u, lv.r);
+  multiply_rows(lv.A, lv.u, lv.r, kThreadedRows);
   lv.r = lv.f - lv.r;
   const Level& next = levels_[l + 1];
-  multiply(lv.R, lv.r, next.f);
+  multiply_rows(lv.R, lv.r, next.f, kThreadedRows);
   cycle(l + 1);
-  multiply(lv.P, next.u, lv.r);
+  multiply_rows(lv.P, next.u, lv.r, kThreadedRows);
   lv.u += lv.r;
   sweep(lv, false);
 }

@@ -26,6 +26,11 @@
 
 namespace porosph {
 
+/// y = M x for a compressed row-major M, rows shared between the threads when M has at least
+/// parallel_rows of them (below that one thread is faster).
+void multiply_rows(const Eigen::SparseMatrix<double, Eigen::RowMajor>& M, const Eigen::VectorXd& x,
+                   Eigen::VectorXd& y, Eigen::Index parallel_rows);
+
 class ThreadedVCycle {
  public:
   using RowMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor>;

@@ -348,16 +348,7 @@ constexpr int kKeptPassBudget = 50;
 constexpr Eigen::Index kParallelRows = 16384;
 
 void multiply(const RowMatrix& A, const Eigen::VectorXd& p, Eigen::VectorXd& q) {
-  const int* outer = A.outerIndexPtr();
-  const int* inner = A.innerIndexPtr();
-  const double* val = A.valuePtr();
-  const Eigen::Index n = A.rows();
-#pragma omp parallel for schedule(static) if (n >= kParallelRows)
-  for (Eigen::Index i = 0; i < n; ++i) {
-    double s = 0;
-    for (int e = outer[i]; e < outer[i + 1]; ++e) s += val[e] * p[inner[e]];
-    q[i] = s;
-  }
+  multiply_rows(A, p, q, kParallelRows);
 }
 
 /// A with its weak off-diagonal entries (|a_ij| < theta sqrt(max_i max_j), max_i the largest

@@ -5,7 +5,8 @@ For the band test of issue 3 item 4 (tests/validation/test_flume.cpp, "PorousBlo
 InterfaceNumberDensity") and docs/flumes.md "The interface band". The band is the layer within
 dx of the block's upstream, top and downstream faces, where n(x) ramps from 1 to n_w (docs/porous.md
 §3), split into its upstream and downstream parts, and the top part split again at y = H into its
-porous half (`top_in`) and clear half (`top_out`). The expected count of each part is the
+porous half (`top_in`) and clear half (`top_out`); `below_top`, outside the band, is the
+block's two rows of dx under the top ramp. The expected count of each part is the
 integral of n(x) / dx^2 over it, using the solver's linear ramp in the signed distance (midpoint
 rule on a dx / 20 grid). The counts are averaged over windows of the output series.
 
@@ -21,7 +22,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from porosph_post.io import fluid_only, read_pvd_entries, read_vtp  # noqa: E402
 
-PARTS = ("up", "top", "down", "all", "top_in", "top_out")
+PARTS = ("up", "top", "down", "all", "top_in", "top_out", "below_top")
 
 
 def porosity(x, y, x0, x1, top, n_w, dx):
@@ -42,9 +43,11 @@ def masks(x, y, x0, x1, top, dx):
     band = outer & ~core
     low = y < top - dx
     top_part = band & ~low
+    # Not in the band: the block's two rows under the top ramp, where its particles go.
+    below_top = (x >= x0 + dx) & (x < x1 - dx) & (y >= top - 3 * dx) & (y < top - dx)
     return {"up": band & low & (x < x0 + dx), "down": band & low & (x >= x1 - dx),
             "top": top_part, "all": band, "top_in": top_part & (y < top),
-            "top_out": top_part & (y >= top)}
+            "top_out": top_part & (y >= top), "below_top": below_top}
 
 
 def main():

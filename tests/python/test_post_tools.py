@@ -258,6 +258,7 @@ class PostToolsTest(unittest.TestCase):
         self.assertEqual(counts["all"], 40)
         self.assertEqual(counts["up"] + counts["down"] + counts["top"], 40)
         self.assertEqual(counts["top_in"] + counts["top_out"], counts["top"])
+        self.assertEqual(counts["below_top"], 16)  # the core's 8 columns, its top 2 rows
         out = self.tmp / "band"
         (out / "vtk").mkdir(parents=True)
         for k, t in enumerate((0.0, 0.5, 1.0, 1.5)):

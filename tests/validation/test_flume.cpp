@@ -10,7 +10,7 @@
 //    over the second half of the run is under 1 % of U0.
 //  - Issue 3: a current through a porous block on the bed (the paper's 0.15 m x 0.075 m block,
 //    n = 0.475, at coarse dx) for 10 s: fluid volume within 0.5 %, the inflow held by the drive
-//    within 2 % of U0 (1 s means), and (DISABLED, not met) the number of particles in the
+//    within 2 % of U0 (1 s means), and the number of particles in the
 //    interface band (the 2-dx layer where n ramps) within 10 % of the integral of n / dx^2 over
 //    the band, as 1 s means.
 //  - Discharge drive (docs/decisions/0008-discharge-drive.md): the PI law settles on the loss of
@@ -571,14 +571,13 @@ TEST(flume, PorousBlockCurrentKeepsVolumeAndInflow) {
   EXPECT_NEAR(r.inflow_mean, r.u0, 0.01 * r.u0);
 }
 
-// DISABLED (2026-12-13): the interface band of the same run is depleted. Its 1 s means fall
-// 11.2 % below the integral of n / dx^2 (36.1 particles; per step 22.5 %; 13.7 % before
-// a85f6e3), mostly in the porous half of the ramp over the block top (docs/flumes.md "The
-// interface band of the block channel": six variants of the numerics, the surface particles the
-// density test misses).
-// Issue 3 asks for 10 %.
-// Run it with: test_flume --gtest_also_run_disabled_tests --gtest_filter='flume.*Porous*'
-TEST(flume, DISABLED_PorousBlockKeepsInterfaceNumberDensity) {
+// Issue 3 item 4: the interface band of the same run keeps its particles within 10 % of the
+// integral of n / dx^2 (36.1 particles) as 1 s means. Measured 2026-12-13 with the pair weight
+// m_j / (rho_i rho_j) of the consistent gradient (docs/porous.md §5): 9.3 % (per step 17.0 %),
+// the deficit in the porous half of the ramp over the block top; with the earlier weight
+// m_j / rho_i^2, m_j / rho_j^2 it was 11.2 % (docs/flumes.md "The interface band of the block
+// channel").
+TEST(flume, PorousBlockKeepsInterfaceNumberDensity) {
   const BlockRun& r = porous_block_run();
   EXPECT_EQ(r.band_windows, 10);
   EXPECT_LT(r.worst_band, 0.10);

@@ -134,8 +134,8 @@ void gradient_row(const K& k, const ConsistentInput& in, const ConsistentSystem&
     for_each_neighbor(in.ctx, i, [&](std::size_t j, const VecD& r_ij, Real r) {
       const Real rho_j = ps.n[j] * in.rho0;
       const VecD gW = k.F(r) * r_ij;
-      self += (ps.m[j] / (rho_i * rho_i)) * gW;
-      const VecD c_j = (ps.m[j] / (rho_j * rho_j)) * gW;
+      const VecD c_j = (ps.m[j] / (rho_i * rho_j)) * gW;
+      self += c_j;
       neighbours += c_j;
       if (surface_split) {
         gh += ((*in.hydrostatic)[j] - (*in.hydrostatic)[i]) * c_j;

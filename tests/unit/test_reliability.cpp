@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <limits>
 #include <string>
@@ -15,6 +16,7 @@
 #include "porosph/app/simulation.hpp"
 #include "porosph/core/error.hpp"
 #include "porosph/io/checkpoint.hpp"
+#include "porosph/solver/time_step.hpp"
 
 namespace porosph {
 namespace {
@@ -148,6 +150,42 @@ TEST_F(Failures, RunKeepsTheFailedStateAndTheLastGoodCheckpoint) {
 std::string input_error_of(const std::string& yaml) {
   return test::message_of<InputError>([&] { Simulation sim(test::case_from_yaml(yaml)); },
                                       "accepted:\n" + yaml);
+}
+
+// A step towards a time that must be landed on is never a sliver (time_step.hpp): the whole
+// remainder where it fits, the stable step where half a step or more is left, else two halves.
+TEST(StepTowards, NeverLeavesASliverBeforeTheTarget) {
+  const Real dt = 6.2e-4;
+  EXPECT_DOUBLE_EQ(step_towards(dt, 10 * dt), dt);
+  EXPECT_DOUBLE_EQ(step_towards(dt, 1.5 * dt), dt);  // leaves half a step
+  EXPECT_DOUBLE_EQ(step_towards(dt, dt + 2e-7), 0.5 * (dt + 2e-7));
+  EXPECT_DOUBLE_EQ(step_towards(dt, 0.3 * dt), 0.3 * dt);
+  EXPECT_DOUBLE_EQ(step_towards(dt, dt * (1 + 1e-12)), dt * (1 + 1e-12));  // round-off: one step
+  // Walk to the target from every offset: no step under half the stable one, landing exactly.
+  for (int k = 1; k <= 400; ++k) {
+    const Real target = 3.0 * dt + 1e-3 * k * dt;
+    Real t = 0, shortest = dt;
+    int steps = 0;
+    while (t < target && steps < 100) {
+      const Real s = step_towards(dt, target - t);
+      shortest = std::min(shortest, s);
+      t += s;
+      ++steps;
+    }
+    EXPECT_NEAR(t, target, 1e-15) << k;
+    EXPECT_GE(shortest, 0.5 * dt * (1 - 1e-12)) << k;
+  }
+}
+
+// The solver takes it: a cap just over its stable step gives two halves, not a step and a sliver.
+TEST_F(Failures, StepJustShortOfATimeIsSplitInTwo) {
+  Simulation sim(test::case_from_yaml(kTank));
+  const Real dt0 = sim.step(1.0).dt;
+  const Real cap = dt0 * (1 + 1e-4);
+  const StepStats a = sim.step(cap);
+  EXPECT_NEAR(a.dt, 0.5 * cap, 0.05 * cap);
+  const StepStats b = sim.step(cap - a.dt);
+  EXPECT_DOUBLE_EQ(a.dt + b.dt, cap);
 }
 
 TEST(Geometry, RegionThinnerThanTheSpacingIsRefused) {

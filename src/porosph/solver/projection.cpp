@@ -513,7 +513,7 @@ StepStats ProjectionSolver::step(ParticleStore& ps, Real dt_cap, Real time) {
   const Real dt_stable = next_dt(ps);
   if (!(dt_stable >= p_.dt_min))
     throw InstabilityError(dt_limit_message(ps, p_, max_accel_, dt_stable));
-  const Real dt = std::min(dt_stable, dt_cap);
+  const Real dt = step_towards(dt_stable, dt_cap);
   st.dt = dt;
   update_porosity(ps);  // n(r_n) for the drag of the predictor
   predictor(ps, dt);

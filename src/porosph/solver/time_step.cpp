@@ -13,4 +13,12 @@ Real stable_time_step(const TimeStepLimits& lim, Real u_max, Real f_max) {
   return dt;
 }
 
+Real step_towards(Real dt_stable, Real to_go) {
+  // A remainder within round-off of a stable step is one step (a fixed dt_max landing on its
+  // multiples).
+  if (to_go <= dt_stable * (1.0 + 1e-9)) return to_go;
+  if (to_go < 1.5 * dt_stable) return 0.5 * to_go;
+  return dt_stable;
+}
+
 }  // namespace porosph

@@ -128,15 +128,15 @@ void gradient_row(const K& k, const ConsistentInput& in, const ConsistentSystem&
     return std::clamp(blend, 0.0, 1.0);
   };
   if (in.symmetric) {
-    // (grad p / rho)_i = sum_j m_j (p_i / rho_i^2 + p_j / rho_j^2) grad_i W_ij, reference
-    // densities: its adjoint is the difference divergence (Shao & Lo 2003 / paper eq. 3-4).
-    VecD neighbours{};  // sum of the neighbours' coefficients
+    // (grad p / rho)_i = sum_j m_j (p_i + p_j) / (rho_i rho_j) grad_i W_ij, reference
+    // densities (paper eq. 3 where n is uniform; across the interface layer the weight of
+    // Colagrossi & Landrini 2003, docs/porous.md §5): its adjoint is the difference divergence
+    // of n u (Shao & Lo 2003 / paper eq. 3-4).
     for_each_neighbor(in.ctx, i, [&](std::size_t j, const VecD& r_ij, Real r) {
       const Real rho_j = ps.n[j] * in.rho0;
       const VecD gW = k.F(r) * r_ij;
       const VecD c_j = (ps.m[j] / (rho_i * rho_j)) * gW;
-      self += c_j;
-      neighbours += c_j;
+      self += c_j;  // the same weight on p_i: the self term is the neighbours' sum
       if (surface_split) {
         gh += ((*in.hydrostatic)[j] - (*in.hydrostatic)[i]) * c_j;
         support += ps.m[j] / (ps.n[j] * in.rho0) * k.W(r);
@@ -153,7 +153,7 @@ void gradient_row(const K& k, const ConsistentInput& in, const ConsistentSystem&
     // p_i sum_j c_j over its one-sided support would push a particle that rises above the
     // level (p' > 0) further up. Its own pressure is known, so only the affine part changes:
     // the columns of G, and with them D and A, stay those of the symmetric form.
-    if (ps.surface[i] && in.dirichlet != nullptr) self = -1.0 * neighbours;
+    if (ps.surface[i] && in.dirichlet != nullptr) self = -1.0 * self;
     add(i, self);
     merge_columns(row);
     if (surface_split) row.constant += weight_of_split() * (gh - in.split_gravity / n_i);

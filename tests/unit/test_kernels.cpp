@@ -167,6 +167,30 @@ TEST_P(KernelTest, CentralValueMatchesClosedForm) {
   EXPECT_NEAR(W(k(), 0.0), GetParam().W0, 1e-12 * GetParam().W0);
 }
 
+// numerics.h_scaling: W(r, s) and F(r, s) are the kernel of smoothing length s h. Against the
+// kernel constructed at s h directly, and exactly the unscaled kernel at s = 1 (so clear water,
+// n = 1, is bitwise the run without scaling).
+TEST_P(KernelTest, ScaledKernelIsTheKernelOfTheScaledSmoothingLength) {
+  for (const Real s : {1.0 / std::sqrt(0.5), 2.0, 1.0 / std::sqrt(0.125)}) {
+    const Kernel wide = std::holds_alternative<CubicSpline>(k()) ? Kernel{CubicSpline(s * h())}
+                                                                 : Kernel{WendlandC2(s * h())};
+    for (int i = 0; i <= 300; ++i) {
+      const Real r = 2.0 * s * h() * i / 300.0;
+      const Real w = visit_kernel(k(), [&](const auto& kk) { return kk.W(r, s); });
+      const Real f = visit_kernel(k(), [&](const auto& kk) { return kk.F(r, s); });
+      EXPECT_NEAR(w, W(wide, r), 1e-12 * W(wide, 0.0)) << "s = " << s << ", r = " << r;
+      EXPECT_NEAR(f, F(wide, r), 1e-12 * std::abs(F(wide, 0.0))) << "s = " << s << ", r = " << r;
+    }
+  }
+  for (int i = 0; i <= 100; ++i) {
+    const Real r = 2.0 * h() * i / 100.0;
+    visit_kernel(k(), [&](const auto& kk) {
+      EXPECT_EQ(kk.W(r, 1.0), kk.W(r));
+      EXPECT_EQ(kk.F(r, 1.0), kk.F(r));
+    });
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Kernels, KernelTest,
                          ::testing::Values(cubic(1.3), cubic(1.5), cubic(3.0), wendland(1.3),
                                            wendland(1.5), wendland(3.0)),

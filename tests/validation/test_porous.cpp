@@ -535,6 +535,64 @@ TEST(PorousStillWater, BlockOnBedStaysAtRestWithNoInteriorSurface) {
   EXPECT_EQ(interior_flags, 0u);
 }
 
+// A low-porosity block, the 60 m flume's n = 0.25 (docs/flumes.md "Limits"): its lattice spacing
+// dx / sqrt(n) = 2 dx leaves h / spacing = 0.65 at h = 1.3 dx, a particle sees only its four
+// nearest neighbours (2h = 2.6 dx), the consistent operator's stencil splits into decoupled
+// sub-lattices and the pressure in the block takes an odd-even pattern (rows alternating by
+// -1.1 / +1.2 / -2.5 / +0.6 / -4.0 kPa about the hydrostatic field after one step; 0.12 m/s after
+// four, falling). numerics.h_scaling: porosity gives the block's particles h = 1.3 dx / sqrt(n),
+// the same h / spacing as in clear water (docs/porous.md §11); with the corrected gradient the
+// water is then at rest. A 5 m periodic tank, 2.4 m of water on a bed of 3 wall layers,
+// dx = 0.1 m, the 1.2 m x 1.2 m block (d50 = 0.15 m) on the bed at x = 2 m.
+TEST(PorousStillWater, LowPorosityBlockStaysAtRestWithScaledSmoothingLength) {
+  constexpr Real H = 2.4;
+  const CaseSpec spec = test::case_from_yaml(R"(
+name: low_porosity_block
+domain: {min: [0, -0.3], max: [5.0, 3.6], periodic: [true, false]}
+physics: {gravity: [0, -9.81], density: 1000, viscosity: 1.0e-6}
+numerics:
+  dx: 0.1
+  h_scaling: porosity
+  cfl: 0.2
+  dt_max: 0.01
+  pressure_gradient: corrected
+  ppe: {operator: consistent, source: divergence, solver: amg_pcg, tolerance: 1.0e-8}
+fluid:
+  - box: {min: [0, 0], max: [5.0, 2.4]}
+walls:
+  - tank: {min: [0, 0], max: [5.0, 3.6], sides: [bottom]}
+porous:
+  - box: {min: [2.0, -0.3], max: [3.2, 1.2]}
+    porosity: 0.25
+    d50: 0.15
+time: {end: 1}
+)");
+  ASSERT_EQ(spec.numerics.h_scaling, HScalingKind::porosity);
+  Simulation sim(spec);
+  const auto& ps = sim.particles();
+  Real level = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (ps.kind[i] == ParticleKind::fluid) level = std::max(level, ps.r[i][1]);
+  Real max_speed = 0;
+  test::run_until(sim, 0.2, [&](const Simulation& s, const StepStats&) {
+    max_speed = std::max(max_speed, s.totals().max_speed);
+  });
+  Real worst_p = 0;
+  std::size_t in_block = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.kind[i] != ParticleKind::fluid || ps.n[i] >= 0.5) continue;
+    ++in_block;
+    worst_p = std::max(worst_p, std::abs(ps.p[i] - kRho * kGrav * (level - ps.r[i][1])));
+  }
+  fmt::print("low-porosity block (n = 0.25), h scaled: max speed {:.3e} m/s over 0.2 s, largest "
+             "|p - rho0 g (level - y)| in the block {:.3e} Pa ({} particles at n < 0.5)\n",
+             max_speed, worst_p, in_block);
+  EXPECT_GE(sim.time(), 0.2 - 1e-12);
+  ASSERT_GT(in_block, 20u);
+  EXPECT_LT(max_speed, 1e-6 * std::sqrt(kGrav * H));
+  EXPECT_LT(worst_p, 1e-4 * kRho * kGrav * H);
+}
+
 // The same tank with the block shifted by half a cell (faces at x = 0.175, 0.325, on lattice
 // points of the clear water), which the corrected gradient does not keep at rest (0.03 m/s after
 // one step, 0.07 m/s at 0.05 s; docs/flumes.md "Limits"), under the default symmetric gradient

@@ -27,8 +27,13 @@ int wrap_index(int i, int n) { return ((i % n) + n) % n; }
 }  // namespace
 
 ProbeSampler::ProbeSampler(const ParticleStore& ps, const Kernel& kernel, const Periodicity& per,
-                           Real rho0)
-    : ps_(ps), kernel_(kernel), per_(per), rho0_(rho0), cell_(kernel_support(kernel)) {
+                           Real rho0, bool h_scaled, Real max_scale)
+    : ps_(ps),
+      kernel_(kernel),
+      per_(per),
+      rho0_(rho0),
+      h_scaled_(h_scaled),
+      cell_(kernel_support(kernel) * (h_scaled ? max_scale : 1.0)) {
   for (int k = 0; k < 2; ++k) {
     ncell_[static_cast<std::size_t>(k)] =
         std::max(1, static_cast<int>(std::floor(per_.length(k) / cell_)));
@@ -59,7 +64,8 @@ ProbeSampler::ProbeSampler(const ParticleStore& ps, const Kernel& kernel, const 
   }
 }
 
-/// Calls fn(j, x - r_j, |x - r_j|) for each fluid particle within the support of x. Cells are
+/// Calls fn(j, x - r_j, |x - r_j|, s_j) for each fluid particle within its support of x
+/// (s_j = 1 without h scaling). Cells are
 /// clamped at the domain edge, so the edge cells also hold particles a little outside it.
 template <class Fn>
 void ProbeSampler::for_each_near(const Vec2& x, Fn&& fn) const {
@@ -80,7 +86,7 @@ void ProbeSampler::for_each_near(const Vec2& x, Fn&& fn) const {
       }
     }
   }
-  const Real s2 = cell_ * cell_;
+  const Real support = kernel_support(kernel_);
   for (const int cy : ranges[1]) {
     for (const int cx : ranges[0]) {
       const auto c = static_cast<std::size_t>(cy) * static_cast<std::size_t>(ncell_[0]) +
@@ -89,7 +95,8 @@ void ProbeSampler::for_each_near(const Vec2& x, Fn&& fn) const {
         const std::size_t j = items_[a];
         const VecD d = per_.delta(x, ps_.r[j]);
         const Real r2 = norm2(d);
-        if (r2 < s2) fn(j, d, std::sqrt(r2));
+        const Real s = h_scaled_ ? 1.0 / std::sqrt(ps_.n[j]) : 1.0;
+        if (r2 < support * support * s * s) fn(j, d, std::sqrt(r2), s);
       }
     }
   }
@@ -101,9 +108,9 @@ ProbeSample ProbeSampler::at(const Vec2& x, ProbeInterpolation how) const {
   std::array<std::array<Real, 3>, 3> M{};
   std::array<std::array<Real, 3>, 4> b{};
   visit_kernel(kernel_, [&](const auto& k) {
-    for_each_near(x, [&](std::size_t j, const VecD& x_minus_r, Real dist) {
+    for_each_near(x, [&](std::size_t j, const VecD& x_minus_r, Real dist, Real s) {
       const Real rho = ps_.rho[j] > 0 ? ps_.rho[j] : ps_.n[j] * rho0_;
-      const Real w = ps_.m[j] / rho * k.W(dist);
+      const Real w = ps_.m[j] / rho * k.W(dist, s);
       const std::array<Real, 3> P{1.0, -x_minus_r[0] / h, -x_minus_r[1] / h};
       const std::array<Real, 4> f{ps_.u[j][0], ps_.u[j][1], ps_.p[j], ps_.n[j]};
       for (std::size_t a = 0; a < 3; ++a) {

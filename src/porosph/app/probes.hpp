@@ -41,7 +41,10 @@ inline constexpr Real kDryFraction = 0.2;
 class ProbeSampler {
  public:
   /// rho0: the reference density, used for V_j where rho_j is not yet computed (t = 0).
-  ProbeSampler(const ParticleStore& ps, const Kernel& kernel, const Periodicity& per, Real rho0);
+  /// h_scaled: numerics.h_scaling porosity, particle j then reaches support s_j = n_j^-1/2
+  /// times farther (a gather with its own smoothing length), max_scale the largest s_j.
+  ProbeSampler(const ParticleStore& ps, const Kernel& kernel, const Periodicity& per, Real rho0,
+               bool h_scaled = false, Real max_scale = 1.0);
 
   [[nodiscard]] ProbeSample at(const Vec2& x, ProbeInterpolation how) const;
 
@@ -53,6 +56,7 @@ class ProbeSampler {
   Kernel kernel_;
   Periodicity per_;
   Real rho0_;
+  bool h_scaled_;
   Real cell_;
   std::array<int, 2> ncell_{};
   std::vector<std::size_t> start_;   ///< CSR offsets per cell

@@ -361,8 +361,10 @@ RunResult run_case(const CaseSpec& spec_in, const RunOptions& opt) {
   // probe sampling times.
   std::unique_ptr<GridRecorder> grid;
   auto make_sampler = [&]() {
-    return ProbeSampler(sim.particles(), sim.solver().kernel(),
-                        sim.solver().params().periodicity, spec.physics.density);
+    const SolverParams& sp = sim.solver().params();
+    return ProbeSampler(sim.particles(), sim.solver().kernel(), sp.periodicity,
+                        spec.physics.density, sp.h_scaling == HScalingKind::porosity,
+                        sp.max_h_scale());
   };
   auto sample_probes = [&]() {
     const ProbeSampler sampler = make_sampler();

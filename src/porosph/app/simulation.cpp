@@ -169,6 +169,10 @@ void pack_interfaces(const CaseSpec& spec, ParticleStore& ps, const std::vector<
   for (const auto& z : spec.porous) pp.zones.push_back(zone_parameters(z));
   pp.field = porosity_field_of(spec);
   pp.per = Periodicity{spec.domain.lo, spec.domain.hi, spec.domain.periodic};
+  pp.h_scaling = spec.numerics.h_scaling == HScalingKind::porosity;
+  if (pp.h_scaling)
+    for (const PorousZone& z : pp.zones)
+      pp.max_h_scale = std::max(pp.max_h_scale, 1.0 / std::sqrt(z.porosity));
   const Real h = spec.numerics.h_over_dx * spec.numerics.dx;
   const Kernel kernel = spec.numerics.kernel == KernelKind::wendland_c2 ? Kernel{WendlandC2(h)}
                                                                          : Kernel{CubicSpline(h)};
@@ -202,6 +206,7 @@ SolverParams solver_params_from_case(const CaseSpec& spec) {
   p.dx = nm.dx;
   p.h = nm.h_over_dx * nm.dx;
   p.kernel = nm.kernel;
+  p.h_scaling = nm.h_scaling;
   p.cfl = nm.cfl;
   p.dt_max = nm.dt_max;
   p.dt_min = nm.dt_min;

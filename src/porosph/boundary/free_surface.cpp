@@ -29,9 +29,9 @@ std::size_t mark_free_surface_porous(const Kernel& kernel, const PairContext& ct
         ps.surface[i] = 0;
         return;
       }
-      Real c = ps.m[i] / (ps.n[i] * rho0) * k.W(0.0);
-      for_each_neighbor(ctx, i, [&](std::size_t j, const VecD&, Real r) {
-        c += ps.m[j] / (ps.n[j] * rho0) * k.W(r);
+      Real c = ps.m[i] / (ps.n[i] * rho0) * k.W(0.0, ctx.s(i));
+      for_each_neighbor(ctx, i, [&](std::size_t j, const VecD&, Real r, Real s) {
+        c += ps.m[j] / (ps.n[j] * rho0) * k.W(r, s);
       });
       ps.surface[i] = c < threshold ? 1 : 0;
     });

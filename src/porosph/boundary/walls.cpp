@@ -10,9 +10,9 @@ void extrapolate_wall_velocity(const Kernel& kernel, const PairContext& ctx, Par
       if (ps.kind[i] != ParticleKind::wall) return;
       VecD sum{};
       Real wsum = 0;
-      for_each_neighbor(ctx, i, [&](std::size_t j, const VecD&, Real r) {
+      for_each_neighbor(ctx, i, [&](std::size_t j, const VecD&, Real r, Real s) {
         if (ps.kind[j] != ParticleKind::fluid) return;
-        const Real w = k.W(r);
+        const Real w = k.W(r, s);
         sum += w * ps.u[j];
         wsum += w;
       });
@@ -28,9 +28,9 @@ void extrapolate_wall_pressure(const Kernel& kernel, const PairContext& ctx, Par
     for_each_particle(ps.size(), [&](std::size_t i) {
       if (ps.kind[i] != ParticleKind::wall) return;
       Real sum = 0, wsum = 0;
-      for_each_neighbor(ctx, i, [&](std::size_t j, const VecD& r_ij, Real r) {
+      for_each_neighbor(ctx, i, [&](std::size_t j, const VecD& r_ij, Real r, Real s) {
         if (ps.kind[j] != ParticleKind::fluid) return;
-        const Real w = k.W(r);
+        const Real w = k.W(r, s);
         sum += w * (ps.p[j] + rho0 * dot(gravity, r_ij));
         wsum += w;
       });

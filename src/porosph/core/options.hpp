@@ -5,6 +5,10 @@
 namespace porosph {
 
 enum class KernelKind { cubic_spline, wendland_c2 };
+/// Smoothing length per particle: none (h everywhere), or porosity: h_i = h n_i^-1/2, so that
+/// h over the local particle spacing dx n^-1/2 is the same in a porous zone as in clear water
+/// (docs/porous.md §11); a pair uses the mean of its two factors.
+enum class HScalingKind { none, porosity };
 /// Turbulence closure: laminar viscosity only, or the sub-particle-scale Smagorinsky eddy
 /// viscosity nu_t = (Cs dx)^2 |S| (Shao & Gotoh 2005).
 enum class TurbulenceKind { laminar, smagorinsky };

@@ -55,6 +55,11 @@ std::vector<CaseKeyDoc> numerics_keys() {
        "[1, 2.5]"},
       {"numerics.kernel", "choice", "-", "cubic_spline", "Smoothing kernel.",
        "cubic_spline, wendland_c2"},
+      {"numerics.h_scaling", "choice", "-", "none",
+       "Smoothing length per particle: none (h everywhere) or porosity (h n^-1/2, so that h over "
+       "the local spacing dx n^-1/2 is the same in a porous zone as in clear water; a pair takes "
+       "the mean factor; docs/porous.md §11).",
+       "none, porosity"},
       {"numerics.cfl", "real", "-", "0.2", "Courant number C in dt <= C h / u_max.", "(0, 1]"},
       {"numerics.dt_max", "real", "s", "0.001", "Upper bound of the time step.", "> 0"},
       {"numerics.dt_min", "real", "s", "1e-09",

@@ -336,6 +336,9 @@ using Choices = std::array<Choice<E>, N>;
 constexpr Choices<KernelKind, 2> kernel_choices() {
   return {{{"cubic_spline", KernelKind::cubic_spline}, {"wendland_c2", KernelKind::wendland_c2}}};
 }
+constexpr Choices<HScalingKind, 2> h_scaling_choices() {
+  return {{{"none", HScalingKind::none}, {"porosity", HScalingKind::porosity}}};
+}
 constexpr Choices<TurbulenceKind, 2> turbulence_choices() {
   return {{{"laminar", TurbulenceKind::laminar}, {"smagorinsky", TurbulenceKind::smagorinsky}}};
 }
@@ -544,6 +547,7 @@ NumericsSpec read_numerics(const MapReader& m) {
   n.dx = m.required<Real>("dx");
   n.h_over_dx = m.get("h_over_dx", n.h_over_dx);
   n.kernel = read_choice(m, "kernel", kernel_choices(), n.kernel);
+  n.h_scaling = read_choice(m, "h_scaling", h_scaling_choices(), n.h_scaling);
   n.cfl = m.get("cfl", n.cfl);
   n.dt_max = m.get("dt_max", n.dt_max);
   n.dt_min = m.get("dt_min", n.dt_min);
@@ -1107,14 +1111,15 @@ std::string head_yaml(const CaseSpec& s) {
 
 std::string numerics_yaml(const NumericsSpec& n) {
   return fmt::format(
-      "numerics:\n  dx: {}\n  h_over_dx: {}\n  kernel: {}\n  cfl: {}\n  dt_max: {}\n"
+      "numerics:\n  dx: {}\n  h_over_dx: {}\n  kernel: {}\n  h_scaling: {}\n  cfl: {}\n  dt_max: {}\n"
       "  dt_min: {}\n  free_surface_threshold: {}\n  wall_layers: {}\n  pressure_gradient: {}\n"
       "  ppe:\n    operator: {}\n    source: {}\n    mixed_weight: {}\n    solver: {}\n    reference: {}\n    hydrostatic_split: {}\n    tolerance: {}\n"
       "    max_iterations: {}\n"
       "  shifting:\n    enabled: {}\n    coefficient: {}\n"
       "  damping:\n    duration: {}\n    timescale: {}\n"
       "  packing:\n    enabled: {}\n    tolerance: {}\n    max_iterations: {}\n",
-      num(n.dx), num(n.h_over_dx), name_of(kernel_choices(), n.kernel), num(n.cfl), num(n.dt_max),
+      num(n.dx), num(n.h_over_dx), name_of(kernel_choices(), n.kernel),
+      name_of(h_scaling_choices(), n.h_scaling), num(n.cfl), num(n.dt_max),
       num(n.dt_min), num(n.free_surface_threshold), n.wall_layers,
       name_of(gradient_choices(), n.pressure_gradient), name_of(operator_choices(), n.ppe.op),
       name_of(source_choices(), n.ppe.source),

@@ -3,6 +3,8 @@
 // resolved once per loop with `visit_kernel`, never per pair.
 //
 // Both kernels have support radius 2h. F(r) := (1/r) dW/dr, so grad_a W_ab = F(r) r_ab.
+// W(r, s) and F(r, s) are the same kernel at smoothing length s h (numerics.h_scaling: the
+// pair's factor s_ab = (s_a + s_b) / 2, docs/porous.md §11).
 
 #include <variant>
 
@@ -50,6 +52,12 @@ struct CubicSpline {
     }
     return 0.0;
   }
+  /// The kernel of smoothing length s h: W(r / s) / s^2 (exactly W(r) at s = 1).
+  [[nodiscard]] Real W(Real r, Real s) const { return s == 1.0 ? W(r) : W(r / s) / (s * s); }
+  /// (1/r) dW/dr of the kernel of smoothing length s h: F(r / s) / s^4 (exactly F(r) at s = 1).
+  [[nodiscard]] Real F(Real r, Real s) const {
+    return s == 1.0 ? F(r) : F(r / s) / (s * s * s * s);
+  }
 };
 
 /// Wendland C2 (Wendland 1995), 2D, support 2h, normalisation 7 / (4 pi h^2).
@@ -80,6 +88,12 @@ struct WendlandC2 {
     if (q >= 2.0) return 0.0;
     const Real t = 1.0 - 0.5 * q;
     return alpha / (h * h) * (-5.0) * t * t * t;
+  }
+  /// The kernel of smoothing length s h: W(r / s) / s^2 (exactly W(r) at s = 1).
+  [[nodiscard]] Real W(Real r, Real s) const { return s == 1.0 ? W(r) : W(r / s) / (s * s); }
+  /// (1/r) dW/dr of the kernel of smoothing length s h: F(r / s) / s^4 (exactly F(r) at s = 1).
+  [[nodiscard]] Real F(Real r, Real s) const {
+    return s == 1.0 ? F(r) : F(r / s) / (s * s * s * s);
   }
 };
 

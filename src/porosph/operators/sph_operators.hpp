@@ -7,6 +7,7 @@
 // grad_i W_ij = F(r) r_ij with F = (1/r) dW/dr, V_j = m_j / rho_j.
 
 #include <cstddef>
+#include <type_traits>
 #include <vector>
 
 #include "porosph/kernels/kernel.hpp"
@@ -27,19 +28,50 @@ struct PairContext {
   const Periodicity& per;
   const std::vector<VecD>& r;
   Real support;
+  /// Smoothing-length factor s_i of each particle (numerics.h_scaling: porosity gives
+  /// s_i = n_i^-1/2, so that h / spacing is the same inside a porous zone as in clear water);
+  /// null: s = 1 everywhere. A pair uses s_ij = (s_i + s_j) / 2, support s_ij * support.
+  const std::vector<Real>* scale = nullptr;
+
+  [[nodiscard]] Real s(std::size_t i) const { return scale ? (*scale)[i] : 1.0; }
+  [[nodiscard]] Real pair_s(std::size_t i, std::size_t j) const {
+    return scale ? 0.5 * ((*scale)[i] + (*scale)[j]) : 1.0;
+  }
 };
 
-/// Calls fn(j, r_ij, |r_ij|) for each neighbour j != i within the kernel support. The list may
-/// have been built with a larger radius (a skin); pairs are re-measured at the current positions.
+/// Calls fn(j, r_ij, |r_ij|) or, where fn takes it, fn(j, r_ij, |r_ij|, s_ij), for each
+/// neighbour j != i within the pair's kernel support. The list may have been built with a
+/// larger radius (a skin); pairs are re-measured at the current positions. Kernel values of a
+/// pair are k.W(r, s_ij) and k.F(r, s_ij) (exactly k.W(r), k.F(r) without h scaling).
 template <class Fn>
 inline void for_each_neighbor(const PairContext& ctx, std::size_t i, Fn&& fn) {
+  constexpr bool with_s = std::is_invocable_v<Fn&, std::size_t, const VecD&, Real, Real>;
   const Real s2 = ctx.support * ctx.support;
+  if (ctx.scale == nullptr) {
+    for (const std::int32_t js : ctx.nl.of(i)) {
+      const auto j = static_cast<std::size_t>(js);
+      const VecD r_ij = ctx.per.delta(ctx.r[i], ctx.r[j]);
+      const Real r2 = norm2(r_ij);
+      if (r2 >= s2) continue;
+      if constexpr (with_s)
+        fn(j, r_ij, std::sqrt(r2), Real{1.0});
+      else
+        fn(j, r_ij, std::sqrt(r2));
+    }
+    return;
+  }
+  const std::vector<Real>& sc = *ctx.scale;
+  const Real s_i = sc[i];
   for (const std::int32_t js : ctx.nl.of(i)) {
     const auto j = static_cast<std::size_t>(js);
     const VecD r_ij = ctx.per.delta(ctx.r[i], ctx.r[j]);
     const Real r2 = norm2(r_ij);
-    if (r2 >= s2) continue;
-    fn(j, r_ij, std::sqrt(r2));
+    const Real s_ij = 0.5 * (s_i + sc[j]);
+    if (r2 >= s2 * s_ij * s_ij) continue;
+    if constexpr (with_s)
+      fn(j, r_ij, std::sqrt(r2), s_ij);
+    else
+      fn(j, r_ij, std::sqrt(r2));
   }
 }
 
@@ -47,8 +79,9 @@ inline void for_each_neighbor(const PairContext& ctx, std::size_t i, Fn&& fn) {
 template <class K>
 inline Real density_summation(const K& k, const PairContext& ctx, const std::vector<Real>& m,
                               std::size_t i) {
-  Real rho = m[i] * k.W(0.0);
-  for_each_neighbor(ctx, i, [&](std::size_t j, const VecD&, Real r) { rho += m[j] * k.W(r); });
+  Real rho = m[i] * k.W(0.0, ctx.s(i));
+  for_each_neighbor(ctx, i,
+                    [&](std::size_t j, const VecD&, Real r, Real s) { rho += m[j] * k.W(r, s); });
   return rho;
 }
 

@@ -47,8 +47,12 @@ VecD porosity_gradient(const PackingParams& p, const Vec2& x) {
 /// Neighbour list with a skin, rebuilt when a particle has moved more than half the skin.
 class SkinnedNeighbors {
  public:
-  SkinnedNeighbors(const Periodicity& per, Real support, Real skin)
-      : per_(per), support_(support), skin_(skin), grid_(per, support + skin) {}
+  /// scaled: numerics.h_scaling porosity, pairs reach support s_ij (s_i = n_i^-1/2) and the
+  /// list support max_scale.
+  SkinnedNeighbors(const Periodicity& per, Real support, Real skin, bool scaled = false,
+                   Real max_scale = 1.0)
+      : per_(per), support_(support), skin_(skin), reach_(support * max_scale), scaled_(scaled),
+        grid_(per, support * max_scale + skin) {}
 
   void ensure(const std::vector<VecD>& r) {
     Real moved = 0;
@@ -56,18 +60,26 @@ class SkinnedNeighbors {
       for (std::size_t i = 0; i < r.size(); ++i)
         moved = std::max(moved, norm(per_.delta(r[i], r_built_[i])));
     if (r_built_.size() != r.size() || moved > 0.5 * skin_) {
-      nl_.build(grid_, per_, r, support_ + skin_);
+      nl_.build(grid_, per_, r, reach_ + skin_);
       r_built_ = r;
     }
   }
-  [[nodiscard]] PairContext context(const std::vector<VecD>& r) const {
-    return PairContext{nl_, per_, r, support_};
+  [[nodiscard]] PairContext context(const ParticleStore& ps) const {
+    PairContext ctx{nl_, per_, ps.r, support_};
+    if (scaled_) {
+      scale_.resize(ps.size());
+      for (std::size_t i = 0; i < ps.size(); ++i) scale_[i] = 1.0 / std::sqrt(ps.n[i]);
+      ctx.scale = &scale_;
+    }
+    return ctx;
   }
 
  private:
   Periodicity per_;
-  Real support_, skin_;
+  Real support_, skin_, reach_;
+  bool scaled_;
   CellGrid grid_;
+  mutable std::vector<Real> scale_;
   NeighborList nl_;
   std::vector<VecD> r_built_;
 };
@@ -166,9 +178,9 @@ void band_of(const K& k, const PairContext& ctx, const ParticleStore& ps, const 
   for_each_particle(np, [&](std::size_t i) {
     layer[i] = in_layer(p, ps.r[i]) ? 1 : 0;
     if (ps.kind[i] != ParticleKind::fluid) return;
-    Real c = ps.m[i] / (ps.n[i] * p.rho0) * k.W(0.0);
-    for_each_neighbor(ctx, i, [&](std::size_t j, const VecD&, Real r) {
-      c += ps.m[j] / (ps.n[j] * p.rho0) * k.W(r);
+    Real c = ps.m[i] / (ps.n[i] * p.rho0) * k.W(0.0, ctx.s(i));
+    for_each_neighbor(ctx, i, [&](std::size_t j, const VecD&, Real r, Real s_ij) {
+      c += ps.m[j] / (ps.n[j] * p.rho0) * k.W(r, s_ij);
     });
     surface[i] = c < p.surface_threshold ? 1 : 0;
   });
@@ -176,7 +188,10 @@ void band_of(const K& k, const PairContext& ctx, const ParticleStore& ps, const 
     if (ps.kind[i] != ParticleKind::fluid) return;
     near_surface[i] = surface[i];
     sees_layer[i] = layer[i] || near_layer_clear_side(p, ps.r[i], ctx.support) ? 1 : 0;
-    for_each_neighbor(ctx, i, [&](std::size_t j, const VecD&, Real) {
+    // Within the unscaled support: with numerics.h_scaling a zone's wider pairs would take
+    // rows deep inside the zone's own lattice into the band.
+    for_each_neighbor(ctx, i, [&](std::size_t j, const VecD&, Real r) {
+      if (r >= ctx.support) return;
       if (layer[j]) sees_layer[i] = 1;
       if (surface[j]) near_surface[i] = 1;
     });
@@ -188,8 +203,8 @@ void band_of(const K& k, const PairContext& ctx, const ParticleStore& ps, const 
   for (std::size_t i = 0; i < np; ++i) {
     if (ps.kind[i] != ParticleKind::fluid || near_surface[i]) continue;
     bool q = s.in_band[i] != 0;
-    for_each_neighbor(ctx, i, [&](std::size_t j, const VecD&, Real) {
-      if (s.in_band[j]) q = true;
+    for_each_neighbor(ctx, i, [&](std::size_t j, const VecD&, Real r) {
+      if (r < ctx.support && s.in_band[j]) q = true;
     });
     if (q) s.in_q[i] = 1;
   }
@@ -213,10 +228,10 @@ std::vector<VecD> descent_direction(const K& k, const PairContext& ctx, const Pa
     const std::size_t i = s.band[b];
     const Real e_i = s.e[i], w_i = dpsi(e_i, p.tolerance);
     VecD g{};
-    for_each_neighbor(ctx, i, [&](std::size_t j, const VecD& r_ij, Real r) {
+    for_each_neighbor(ctx, i, [&](std::size_t j, const VecD& r_ij, Real r, Real s_ij) {
       const Real w_j = s.in_q[j] ? dpsi(s.e[j], p.tolerance) : 0.0;
       const Real w = w_i * ps.m[j] / (ps.n[i] * p.rho0) + w_j * ps.m[i] / (ps.n[j] * p.rho0);
-      g += (w * k.F(r) + core.dphi_r(r)) * r_ij;
+      g += (w * k.F(r, s_ij) + core.dphi_r(r)) * r_ij;
     });
     g -= (w_i * (1.0 + e_i) / ps.n[i]) * porosity_gradient(p, ps.r[i]);
     d[b] = -g;
@@ -230,9 +245,9 @@ std::vector<Real> interface_density_error(const Kernel& kernel, ParticleStore& p
                                           const PackingParams& p) {
   for (std::size_t i = 0; i < ps.size(); ++i)
     if (ps.kind[i] == ParticleKind::fluid) update_porosity(p, ps, i);
-  SkinnedNeighbors nb(p.per, kernel_support(kernel), 0.0);
+  SkinnedNeighbors nb(p.per, kernel_support(kernel), 0.0, p.h_scaling, p.max_h_scale);
   nb.ensure(ps.r);
-  const PairContext ctx = nb.context(ps.r);
+  const PairContext ctx = nb.context(ps);
   std::vector<Real> e(ps.size(), 0.0);
   visit_kernel(kernel, [&](const auto& k) {
     for_each_particle(ps.size(), [&](std::size_t i) {
@@ -248,20 +263,20 @@ PackingReport pack_interface_particles(const Kernel& kernel, ParticleStore& ps,
   PackingReport rep;
   if (!any_porous(p.zones)) return rep;
   const Real h = kernel_h(kernel);
-  SkinnedNeighbors nb(p.per, kernel_support(kernel), 0.5 * h);
+  SkinnedNeighbors nb(p.per, kernel_support(kernel), 0.5 * h, p.h_scaling, p.max_h_scale);
   nb.ensure(ps.r);
   return visit_kernel(kernel, [&](const auto& k) {
     BandState s;
-    band_of(k, nb.context(ps.r), ps, p, s);
+    band_of(k, nb.context(ps), ps, p, s);
     rep.band = s.band.size();
     rep.measured = s.measured.size();
     if (s.band.empty()) return rep;
-    evaluate(k, nb.context(ps.r), ps, p, s);
+    evaluate(k, nb.context(ps), ps, p, s);
     // The fixed neighbours of the band are held to their own initial density (their error, if
     // any, is not the interface's: they do not see the layer), the band to n(x) rho0.
     for (const std::size_t i : s.measured)
       if (!s.in_band[i]) s.e0[i] = s.e[i];
-    evaluate(k, nb.context(ps.r), ps, p, s);
+    evaluate(k, nb.context(ps), ps, p, s);
     rep.error_before = s.max_abs;
     rep.rms_before = s.rms;
     const std::vector<VecD> r_start = ps.r;
@@ -279,7 +294,7 @@ PackingReport pack_interface_particles(const Kernel& kernel, ParticleStore& ps,
       return sum;
     };
     std::vector<VecD> r_old(s.band.size());
-    std::vector<VecD> minus_g = descent_direction(k, nb.context(ps.r), ps, p, s);
+    std::vector<VecD> minus_g = descent_direction(k, nb.context(ps), ps, p, s);
     std::vector<VecD> dir = minus_g;
     bool steepest = true;  // dir is -g
     BandState s_old = s;
@@ -300,10 +315,10 @@ PackingReport pack_interface_particles(const Kernel& kernel, ParticleStore& ps,
         update_porosity(p, ps, i);
       }
       nb.ensure(ps.r);
-      evaluate(k, nb.context(ps.r), ps, p, s);
+      evaluate(k, nb.context(ps), ps, p, s);
       if (s.energy < energy_old) {
         alpha = std::min(kAlphaMax, 1.5 * alpha);
-        const std::vector<VecD> minus_g_new = descent_direction(k, nb.context(ps.r), ps, p, s);
+        const std::vector<VecD> minus_g_new = descent_direction(k, nb.context(ps), ps, p, s);
         Real num = 0;
         for (std::size_t q = 0; q < minus_g.size(); ++q)
           num += dot(minus_g_new[q], minus_g_new[q] - minus_g[q]);

@@ -57,6 +57,8 @@ struct PackingParams {
   /// surface (an empty half-space gives about 0.5; the gaps of two mismatched lattices at a zone
   /// face about 0.85, which must not count).
   Real surface_threshold = 0.75;
+  bool h_scaling = false;   ///< numerics.h_scaling porosity: pairs use h s_ij, s_i = n_i^-1/2
+  Real max_h_scale = 1.0;   ///< the largest s_i (SolverParams::max_h_scale)
   std::vector<PorousZone> zones;
   PorosityFieldParams field;
   Periodicity per;

@@ -23,10 +23,11 @@ ShiftField compute_shifts(const K& k, const PairContext& ctx, const ParticleStor
     if (ps.kind[i] != ParticleKind::fluid || ps.surface[i]) return;
     VecD gradC{};
     bool near = false;
-    for_each_neighbor(ctx, i, [&](std::size_t j, const VecD& r_ij, Real r) {
+    for_each_neighbor(ctx, i, [&](std::size_t j, const VecD& r_ij, Real r, Real s) {
       const Real V_j = ps.m[j] / (ps.n[j] * sp.rho0);
-      const Real ratio = k.W(r) / w_dx;
-      gradC += (V_j * (1.0 + R * ratio * ratio * ratio * ratio) * k.F(r)) * r_ij;
+      // The anti-clumping ratio against the kernel at the pair's spacing, dx s_ij.
+      const Real ratio = k.W(r, s) / (s == 1.0 ? w_dx : k.W(sp.dx * s, s));
+      gradC += (V_j * (1.0 + R * ratio * ratio * ratio * ratio) * k.F(r, s)) * r_ij;
       if (ps.surface[j]) near = true;
     });
     VecD dr = -sp.diffusion * gradC;
@@ -51,11 +52,11 @@ template <class K>
 VecD taylor_velocity_correction(const K& k, const PairContext& ctx, const ParticleStore& ps,
                                 std::size_t i, const VecD& dr) {
   VecD du{};
-  for_each_neighbor(ctx, i, [&](std::size_t j, const VecD& r_ij, Real r) {
+  for_each_neighbor(ctx, i, [&](std::size_t j, const VecD& r_ij, Real r, Real s) {
     if (ps.kind[j] != ParticleKind::fluid) return;
     const Real V_j = ps.m[j] / ps.rho[j];
-    const Real s = V_j * k.F(r) * dot(r_ij, dr);
-    du += s * (ps.u[j] - ps.u[i]);
+    const Real c = V_j * k.F(r, s) * dot(r_ij, dr);
+    du += c * (ps.u[j] - ps.u[i]);
   });
   return du;
 }

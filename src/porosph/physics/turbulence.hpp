@@ -16,9 +16,9 @@ inline Real strain_rate_magnitude(const K& k, const PairContext& ctx, const Part
                                   std::size_t i, Real rho0) {
   SymMat2 B;
   VecD gx{}, gy{};  // gradients of u_x and u_y (before renormalisation)
-  for_each_neighbor(ctx, i, [&](std::size_t j, const VecD& r_ij, Real r) {
+  for_each_neighbor(ctx, i, [&](std::size_t j, const VecD& r_ij, Real r, Real s) {
     const Real V_j = ps.m[j] / (ps.n[j] * rho0);
-    const Real F = k.F(r);
+    const Real F = k.F(r, s);
     add_renormalisation_pair(B, V_j, F, r_ij);
     const VecD u_j = ps.kind[j] == ParticleKind::wall ? ps.u_wall[j] : ps.u[j];
     const VecD du = u_j - ps.u[i];

@@ -18,12 +18,12 @@ inline VecD viscous_acceleration_morris1997(const K& k, const PairContext& ctx,
                                             const std::vector<Real>* nu_t = nullptr) {
   VecD acc{};
   const Real rho_i = ps.n[i] * rho0;
-  for_each_neighbor(ctx, i, [&](std::size_t j, const VecD&, Real r) {
+  for_each_neighbor(ctx, i, [&](std::size_t j, const VecD&, Real r, Real s) {
     const Real nu = nu_t ? nu_lam + 0.5 * ((*nu_t)[i] + (*nu_t)[j]) : nu_lam;
     const bool wall = ps.kind[j] == ParticleKind::wall;
     const VecD u_j = wall ? ps.u_wall[j] : ps.u[j];
     const Real rho_j = ps.n[j] * rho0;
-    acc += laplacian_morris1997_pair(ps.m[j], nu, rho_i, rho_j, k.F(r), r * r, eta2, ps.u[i] - u_j);
+    acc += laplacian_morris1997_pair(ps.m[j], nu, rho_i, rho_j, k.F(r, s), r * r, eta2, ps.u[i] - u_j);
   });
   return acc;
 }

@@ -46,9 +46,9 @@ void wall_extrapolation(const K& k, const ConsistentInput& in, ConsistentSystem&
     if (ps.kind[w] != ParticleKind::wall) return;
     auto& list = sys.wall_weights[w];
     Real wsum = 0, b = 0;
-    for_each_neighbor(in.ctx, w, [&](std::size_t f, const VecD& r_wf, Real r) {
+    for_each_neighbor(in.ctx, w, [&](std::size_t f, const VecD& r_wf, Real r, Real s) {
       if (ps.kind[f] != ParticleKind::fluid) return;
-      const Real weight = k.W(r);
+      const Real weight = k.W(r, s);
       list.emplace_back(f, weight);
       wsum += weight;
       b += weight * in.rho0 * dot(in.gravity, r_wf);
@@ -122,7 +122,7 @@ void gradient_row(const K& k, const ConsistentInput& in, const ConsistentSystem&
   VecD gh{};
   // Kernel sum of reference volumes: ~1 inside the water, ~0.5 at a flat surface, V_i W(0)
   // (0.27 at h = 1.3 dx) for a particle alone.
-  Real support = ps.m[i] / (ps.n[i] * in.rho0) * k.W(0.0);
+  Real support = ps.m[i] / (ps.n[i] * in.rho0) * k.W(0.0, in.ctx.s(i));
   auto weight_of_split = [&] {
     const Real blend = (kSplitFullSupport - support) / (kSplitFullSupport - kSplitNoSupport);
     return std::clamp(blend, 0.0, 1.0);
@@ -132,14 +132,14 @@ void gradient_row(const K& k, const ConsistentInput& in, const ConsistentSystem&
     // densities (paper eq. 3 where n is uniform; across the interface layer the weight of
     // Colagrossi & Landrini 2003, docs/porous.md §5): its adjoint is the difference divergence
     // of n u (Shao & Lo 2003 / paper eq. 3-4).
-    for_each_neighbor(in.ctx, i, [&](std::size_t j, const VecD& r_ij, Real r) {
+    for_each_neighbor(in.ctx, i, [&](std::size_t j, const VecD& r_ij, Real r, Real s) {
       const Real rho_j = ps.n[j] * in.rho0;
-      const VecD gW = k.F(r) * r_ij;
+      const VecD gW = k.F(r, s) * r_ij;
       const VecD c_j = (ps.m[j] / (rho_i * rho_j)) * gW;
       self += c_j;  // the same weight on p_i: the self term is the neighbours' sum
       if (surface_split) {
         gh += ((*in.hydrostatic)[j] - (*in.hydrostatic)[i]) * c_j;
-        support += ps.m[j] / (ps.n[j] * in.rho0) * k.W(r);
+        support += ps.m[j] / (ps.n[j] * in.rho0) * k.W(r, s);
       }
       if (ps.kind[j] == ParticleKind::fluid || in.walls_solved) {
         add(j, c_j);
@@ -160,15 +160,15 @@ void gradient_row(const K& k, const ConsistentInput& in, const ConsistentSystem&
     scale_by_porosity();
     return;
   }
-  for_each_neighbor(in.ctx, i, [&](std::size_t j, const VecD& r_ij, Real r) {
-    const Real F = k.F(r);
+  for_each_neighbor(in.ctx, i, [&](std::size_t j, const VecD& r_ij, Real r, Real s) {
+    const Real F = k.F(r, s);
     const Real V_j = ps.m[j] / (ps.n[j] * in.rho0);
     add_renormalisation_pair(B, V_j, F, r_ij);
     const VecD w = (V_j * F / rho_i) * r_ij;  // weight of (p_j - p_i)
     self -= w;
     if (surface_split) {
       gh += ((*in.hydrostatic)[j] - (*in.hydrostatic)[i]) * w;
-      support += V_j * k.W(r);
+      support += V_j * k.W(r, s);
     }
     if (ps.kind[j] == ParticleKind::fluid || in.walls_solved) {
       add(j, w);

@@ -146,8 +146,8 @@ void assemble_ppe_system(const PpeAssembly& in, PpeSystem& sys) {
       auto* vals = A.valuePtr() + start[row];
       int e = 0;
       Real diag = 0, rhs = 0, div = 0;
-      for_each_neighbor(in.ctx, i, [&](std::size_t j, const VecD& r_ij, Real r) {
-        const Real F = k.F(r);
+      for_each_neighbor(in.ctx, i, [&](std::size_t j, const VecD& r_ij, Real r, Real s) {
+        const Real F = k.F(r, s);
         if (in.divergence) div += divergence_pair_walls(ps, i, j, r_ij, F);
         if (!takes_part(j)) return;
         const Real c = ppe_laplacian_shao_lo2003_coeff(ps.m[j], ps.rho[i], ps.rho[j], F, r * r,

@@ -40,8 +40,8 @@ VecD semi_implicit_drag(const VecD& v, const VecD& f, Real dt, Real a, Real b) {
 template <class K>
 Real divergence_at(const K& k, const PairContext& ctx, const ParticleStore& ps, std::size_t i) {
   Real div = 0;
-  for_each_neighbor(ctx, i, [&](std::size_t j, const VecD& r_ij, Real r) {
-    div += divergence_pair_walls(ps, i, j, r_ij, k.F(r));
+  for_each_neighbor(ctx, i, [&](std::size_t j, const VecD& r_ij, Real r, Real s) {
+    div += divergence_pair_walls(ps, i, j, r_ij, k.F(r, s));
   });
   return div / ps.rho[i];
 }
@@ -149,7 +149,7 @@ ProjectionSolver::ProjectionSolver(SolverParams params)
     : p_(std::move(params)),
       kernel_(p_.make_kernel()),
       skin_(0.5 * p_.h),
-      grid_(p_.periodicity, kernel_support(kernel_) + skin_),
+      grid_(p_.periodicity, kernel_support(kernel_) * p_.max_h_scale() + skin_),
       ppe_solver_(p_.ppe_solver, p_.ppe_tolerance, p_.ppe_max_iterations) {
   ppe_solver_.set_amg_policy(p_.ppe_operator == PpeOperatorKind::shao_lo ? AmgPolicy::shao_lo()
                                                                           : AmgPolicy::consistent());
@@ -165,12 +165,12 @@ Real ProjectionSolver::next_dt(const ParticleStore& ps) const {
 void ProjectionSolver::rebuild_neighbors(ParticleStore& ps) {
   ScopedPhase timer(timers_, Phase::neighbors);
   ps.permute(cell_sorted_order(grid_, ps.r));
-  nl_.build(grid_, p_.periodicity, ps.r, kernel_support(kernel_) + skin_);
+  nl_.build(grid_, p_.periodicity, ps.r, list_radius());
   r_at_build_ = ps.r;
 }
 
 void ProjectionSolver::refresh_neighbors(const ParticleStore& ps) {
-  nl_.build(grid_, p_.periodicity, ps.r, kernel_support(kernel_) + skin_);
+  nl_.build(grid_, p_.periodicity, ps.r, list_radius());
   r_at_build_ = ps.r;
 }
 
@@ -334,8 +334,8 @@ void ProjectionSolver::corrector(ParticleStore& ps, Real dt) {
       VecD g{};
       SymMat2 M;
       const Real p_i = ps.p[i], rho_i = ps.rho[i];
-      for_each_neighbor(ctx, i, [&](std::size_t j, const VecD& r_ij, Real r) {
-        const Real F = k.F(r);
+      for_each_neighbor(ctx, i, [&](std::size_t j, const VecD& r_ij, Real r, Real s) {
+        const Real F = k.F(r, s);
         if (p_.pressure_gradient != PressureGradientKind::difference) {
           g += grad_p_symmetric_pair(ps.m[j], p_i, rho_i, ps.p[j], ps.rho[j], F, r_ij);
           if (corrected) add_renormalisation_pair(M, ps.m[j] / ps.rho[j], F, r_ij);

@@ -70,8 +70,20 @@ class ProjectionSolver {
 
   /// Neighbour list at the current positions (rebuilt; no reordering). For diagnostics, probes.
   void refresh_neighbors(const ParticleStore& ps);
+  /// With numerics.h_scaling the factors s_i = n_i^-1/2 are refreshed from ps.n here, so a
+  /// context always matches the store's current order and porosities.
   [[nodiscard]] PairContext pair_context(const ParticleStore& ps) const {
-    return PairContext{nl_, p_.periodicity, ps.r, kernel_support(kernel_)};
+    PairContext ctx{nl_, p_.periodicity, ps.r, kernel_support(kernel_)};
+    if (p_.h_scaling == HScalingKind::porosity) {
+      h_scale_.resize(ps.size());
+      for_each_particle(ps.size(), [&](std::size_t i) { h_scale_[i] = 1.0 / std::sqrt(ps.n[i]); });
+      ctx.scale = &h_scale_;
+    }
+    return ctx;
+  }
+  /// Radius of the neighbour list: the largest pair support plus the skin.
+  [[nodiscard]] Real list_radius() const {
+    return kernel_support(kernel_) * p_.max_h_scale() + skin_;
   }
 
  private:
@@ -115,6 +127,7 @@ class ProjectionSolver {
   std::vector<VecD> accel_;
   std::vector<Real> nu_t_;        ///< Smagorinsky eddy viscosity per slot [m^2/s] (this step)
   Real max_nu_t_ = 0;             ///< largest nu_t of the last step, for the viscous dt limit
+  mutable std::vector<Real> h_scale_;  ///< s_i of numerics.h_scaling (pair_context)
   std::vector<VecD> r_at_build_;  ///< positions at the last neighbour-list build
   /// The next step re-sorts the store and rebuilds the list whether or not a particle moved
   /// half the skin (the first step, and after reset_solver_state()).

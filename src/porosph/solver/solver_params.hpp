@@ -2,6 +2,8 @@
 // SolverParams: the immutable numerical parameters of a run, built once by app/ from a CaseSpec
 // and passed by const& to the numerics. No YAML, no defaults hidden here.
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "porosph/core/options.hpp"
@@ -21,6 +23,7 @@ struct SolverParams {
   Real dx = 0.0;               ///< initial particle spacing [m]
   Real h = 0.0;                ///< smoothing length [m]
   KernelKind kernel = KernelKind::cubic_spline;
+  HScalingKind h_scaling = HScalingKind::none;  ///< numerics.h_scaling
   Real cfl = 0.2;
   Real dt_max = 1.0e-3;        ///< [s]
   Real dt_min = 1.0e-9;        ///< [s]
@@ -63,6 +66,14 @@ struct SolverParams {
     return rho0 * (gs[0] * r[0] + gs[1] * (r[1] - hydrostatic_level));
   }
 
+  /// The largest smoothing-length factor of the run: 1, or with h_scaling porosity
+  /// (lowest zone porosity)^-1/2. The neighbour search reaches support times this.
+  [[nodiscard]] Real max_h_scale() const {
+    if (h_scaling != HScalingKind::porosity) return 1.0;
+    Real n_min = 1.0;
+    for (const PorousZone& z : porous_zones) n_min = std::min(n_min, z.porosity);
+    return 1.0 / std::sqrt(n_min);
+  }
   [[nodiscard]] Real eta2() const { return 0.01 * h * h; }  ///< (0.1 h)^2, paper eq. 5-6
   [[nodiscard]] Kernel make_kernel() const {
     if (kernel == KernelKind::wendland_c2) return WendlandC2(h);

@@ -25,8 +25,9 @@ ShiftField compute_shifts(const K& k, const PairContext& ctx, const ParticleStor
     bool near = false;
     for_each_neighbor(ctx, i, [&](std::size_t j, const VecD& r_ij, Real r, Real s) {
       const Real V_j = ps.m[j] / (ps.n[j] * sp.rho0);
-      // The anti-clumping ratio against the kernel at the pair's spacing, dx s_ij.
-      const Real ratio = k.W(r, s) / (s == 1.0 ? w_dx : k.W(sp.dx * s, s));
+      // The anti-clumping ratio against the kernel at the pair's spacing dx s_ij, which is
+      // W(dx) / s_ij^2 for the kernel of smoothing length s_ij h.
+      const Real ratio = k.W(r, s) / (s == 1.0 ? w_dx : w_dx / (s * s));
       gradC += (V_j * (1.0 + R * ratio * ratio * ratio * ratio) * k.F(r, s)) * r_ij;
       if (ps.surface[j]) near = true;
     });

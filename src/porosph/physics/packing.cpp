@@ -203,8 +203,9 @@ void band_of(const K& k, const PairContext& ctx, const ParticleStore& ps, const 
   for (std::size_t i = 0; i < np; ++i) {
     if (ps.kind[i] != ParticleKind::fluid || near_surface[i]) continue;
     bool q = s.in_band[i] != 0;
-    for_each_neighbor(ctx, i, [&](std::size_t j, const VecD&, Real r) {
-      if (r < ctx.support && s.in_band[j]) q = true;
+    // Within the pair's own support: the moves change the density of every such neighbour.
+    for_each_neighbor(ctx, i, [&](std::size_t j, const VecD&, Real) {
+      if (s.in_band[j]) q = true;
     });
     if (q) s.in_q[i] = 1;
   }

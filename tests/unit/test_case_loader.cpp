@@ -171,6 +171,7 @@ TEST(CaseLoader, DefaultsWhenKeysAreAbsent) {
   EXPECT_EQ(s.numerics.ppe.solver, PpeSolverKind::cg_jacobi);
   EXPECT_DOUBLE_EQ(s.numerics.ppe.tolerance, 1.0e-5);
   EXPECT_FALSE(s.numerics.ppe.hydrostatic_split);
+  EXPECT_EQ(s.numerics.ppe.split_level, SplitLevelKind::initial);
   EXPECT_EQ(s.numerics.ppe.max_iterations, 5000);
   EXPECT_FALSE(s.numerics.shifting.enabled);
   EXPECT_EQ(s.output.directory, "output");
@@ -375,6 +376,13 @@ const BadCase kBadCases[] = {
      "numerics: {dx: 0.01, ppe: {operator: shao_lo, hydrostatic_split: true}}\n" MIN_DOMAIN
          MIN_FLUID MIN_TIME,
      "numerics.ppe.hydrostatic_split", "true needs numerics.ppe.operator: consistent", 1},
+    {"split_level_local_without_split",
+     "numerics: {dx: 0.01, ppe: {split_level: local}}\n" MIN_DOMAIN MIN_FLUID MIN_TIME,
+     "numerics.ppe.split_level", "local needs numerics.ppe.hydrostatic_split: true", 1},
+    {"split_level_unknown",
+     "numerics: {dx: 0.01, ppe: {hydrostatic_split: true, split_level: locale}}\n" MIN_DOMAIN
+         MIN_FLUID MIN_TIME,
+     "numerics.ppe.split_level", "unknown choice 'locale', allowed: initial, local", 1},
     {"hydrostatic_split_not_bool",
      "numerics: {dx: 0.01, ppe: {hydrostatic_split: maybe}}\n" MIN_DOMAIN MIN_FLUID MIN_TIME,
      "numerics.ppe.hydrostatic_split", "", 1},

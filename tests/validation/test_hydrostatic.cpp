@@ -95,6 +95,19 @@ TEST(Hydrostatic, SplitKeepsTheDefaultGradientAtRestInviscid) {
   EXPECT_EQ(r.fluid_after, r.fluid_before);
 }
 
+// The split on the water's own level (numerics.ppe.split_level: local): a flat surface at rest
+// gives the level of its top row in every bin, p_h the field of the fixed level, and the same
+// rest to round-off.
+TEST(Hydrostatic, LocalLevelSplitKeepsTheDefaultGradientAtRestInviscid) {
+  const CaseSpec spec = test::case_from_yaml(tank_case(
+      "{dx: 0.005, dt_max: 2.0e-3, ppe: {hydrostatic_split: true, split_level: local}}", "1.0e-6"));
+  ASSERT_EQ(spec.numerics.ppe.split_level, SplitLevelKind::local);
+  const StillResult r = run_tank(spec, 1.0);
+  EXPECT_NEAR(r.p_bottom, kRho * kG * (kH - 0.0025), 1e-9 * kRho * kG * kH);
+  EXPECT_LT(r.max_speed, 1e-9 * std::sqrt(kG * kH));
+  EXPECT_EQ(r.fluid_after, r.fluid_before);
+}
+
 TEST(Hydrostatic, SplitLetsAParticleAloneFallUnderGravity) {
   // The split takes gravity out of the predictor; the pressure of a surface particle's row gives
   // it back only through neighbours. A particle alone above the water (a splash) has none: its

@@ -9,6 +9,9 @@ enum class KernelKind { cubic_spline, wendland_c2 };
 /// h over the local particle spacing dx n^-1/2 is the same in a porous zone as in clear water
 /// (docs/porous.md §11); a pair uses the mean of its two factors.
 enum class HScalingKind { none, porosity };
+/// Level of the hydrostatic split (numerics.ppe.split_level): initial, the top of the water at
+/// t = 0 everywhere; local, the water's own level eta(x) at every step (solver/surface_level).
+enum class SplitLevelKind { initial, local };
 /// Turbulence closure: laminar viscosity only, or the sub-particle-scale Smagorinsky eddy
 /// viscosity nu_t = (Cs dx)^2 |S| (Shao & Gotoh 2005).
 enum class TurbulenceKind { laminar, smagorinsky };

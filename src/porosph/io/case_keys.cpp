@@ -97,6 +97,13 @@ std::vector<CaseKeyDoc> numerics_keys() {
        "and its hydrostatic pressure gradient cancel exactly and leave the predictor "
        "(docs/decisions/0007-hydrostatic-split.md). Needs operator: consistent.",
        "true, false"},
+      {"numerics.ppe.split_level", "choice", "-", "initial",
+       "Level of the hydrostatic split: initial (the top of the water at t = 0, everywhere) or "
+       "local (the water's own level eta(x), found from the particles at every step, so that "
+       "the split's pressure vanishes on a wavy surface and the predictor takes the surface "
+       "slope force -|g| eta'(x); docs/decisions/0007-hydrostatic-split.md). local needs "
+       "hydrostatic_split: true.",
+       "initial, local"},
       {"numerics.ppe.tolerance", "real", "-", "1e-05",
        "Relative residual |b - Ax| / |b| at which the solve stops.", "(0, 1)"},
       {"numerics.ppe.max_iterations", "integer", "-", "5000",

@@ -348,6 +348,9 @@ constexpr Choices<PpeOperatorKind, 2> operator_choices() {
 constexpr Choices<PpeReferenceKind, 2> reference_choices() {
   return {{{"none", PpeReferenceKind::none}, {"inflow", PpeReferenceKind::inflow}}};
 }
+constexpr Choices<SplitLevelKind, 2> split_level_choices() {
+  return {{{"initial", SplitLevelKind::initial}, {"local", SplitLevelKind::local}}};
+}
 constexpr Choices<PressureGradientKind, 3> gradient_choices() {
   return {{{"symmetric", PressureGradientKind::symmetric},
            {"difference", PressureGradientKind::difference},
@@ -514,6 +517,7 @@ PpeSpec read_ppe(const MapReader& m) {
   p.op = read_choice(m, "operator", operator_choices(), p.op);
   p.reference = read_choice(m, "reference", reference_choices(), p.reference);
   p.hydrostatic_split = m.get("hydrostatic_split", p.hydrostatic_split);
+  p.split_level = read_choice(m, "split_level", split_level_choices(), p.split_level);
   p.tolerance = m.get("tolerance", p.tolerance);
   p.max_iterations = m.get("max_iterations", p.max_iterations);
   p.where = SourceRef{m.path(), m.line()};
@@ -966,6 +970,9 @@ void check_hydrostatic_split(const Ctx& ctx, const CaseSpec& s) {
   if (p.hydrostatic_split && p.op != PpeOperatorKind::consistent)
     fail_at(ctx, p.where.line, p.where.path + ".hydrostatic_split",
             "true needs numerics.ppe.operator: consistent");
+  if (p.split_level == SplitLevelKind::local && !p.hydrostatic_split)
+    fail_at(ctx, p.where.line, p.where.path + ".split_level",
+            "local needs numerics.ppe.hydrostatic_split: true (it is the level of the split)");
 }
 
 void check_case(const Ctx& ctx, const CaseSpec& s) {
@@ -1113,7 +1120,7 @@ std::string numerics_yaml(const NumericsSpec& n) {
   return fmt::format(
       "numerics:\n  dx: {}\n  h_over_dx: {}\n  kernel: {}\n  h_scaling: {}\n  cfl: {}\n  dt_max: {}\n"
       "  dt_min: {}\n  free_surface_threshold: {}\n  wall_layers: {}\n  pressure_gradient: {}\n"
-      "  ppe:\n    operator: {}\n    source: {}\n    mixed_weight: {}\n    solver: {}\n    reference: {}\n    hydrostatic_split: {}\n    tolerance: {}\n"
+      "  ppe:\n    operator: {}\n    source: {}\n    mixed_weight: {}\n    solver: {}\n    reference: {}\n    hydrostatic_split: {}\n    split_level: {}\n    tolerance: {}\n"
       "    max_iterations: {}\n"
       "  shifting:\n    enabled: {}\n    coefficient: {}\n"
       "  damping:\n    duration: {}\n    timescale: {}\n"
@@ -1125,7 +1132,7 @@ std::string numerics_yaml(const NumericsSpec& n) {
       name_of(source_choices(), n.ppe.source),
       num(n.ppe.mixed_weight), name_of(solver_choices(), n.ppe.solver),
       name_of(reference_choices(), n.ppe.reference), bool_text(n.ppe.hydrostatic_split),
-      num(n.ppe.tolerance),
+      name_of(split_level_choices(), n.ppe.split_level), num(n.ppe.tolerance),
       n.ppe.max_iterations, bool_text(n.shifting.enabled), num(n.shifting.coefficient),
       num(n.damping.duration), num(n.damping.timescale), bool_text(n.packing.enabled),
       num(n.packing.tolerance), n.packing.max_iterations);

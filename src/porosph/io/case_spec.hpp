@@ -115,6 +115,7 @@ struct PpeSpec {
   PpeSolverKind solver = PpeSolverKind::cg_jacobi;
   PpeReferenceKind reference = PpeReferenceKind::none;  ///< numerics.ppe.reference
   bool hydrostatic_split = false;  ///< numerics.ppe.hydrostatic_split
+  SplitLevelKind split_level = SplitLevelKind::initial;  ///< numerics.ppe.split_level
   Real tolerance = 1.0e-5;   ///< relative residual |b - Ax| / |b|
   int max_iterations = 5000;
   SourceRef where;  ///< the numerics.ppe map (for the checks against other sections)

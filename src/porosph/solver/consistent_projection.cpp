@@ -51,7 +51,7 @@ void wall_extrapolation(const K& k, const ConsistentInput& in, ConsistentSystem&
       const Real weight = k.W(r, s);
       list.emplace_back(f, weight);
       wsum += weight;
-      b += weight * in.rho0 * dot(in.gravity, r_wf);
+      b += weight * in.rho0 * dot(in.gravity_at(w), r_wf);
     });
     if (wsum <= 0) return;
     for (auto& e : list) e.second /= wsum;
@@ -156,7 +156,7 @@ void gradient_row(const K& k, const ConsistentInput& in, const ConsistentSystem&
     if (ps.surface[i] && in.dirichlet != nullptr) self = -1.0 * self;
     add(i, self);
     merge_columns(row);
-    if (surface_split) row.constant += weight_of_split() * (gh - in.split_gravity / n_i);
+    if (surface_split) row.constant += weight_of_split() * (gh - in.split_gravity_at(i) / n_i);
     scale_by_porosity();
     return;
   }
@@ -186,7 +186,7 @@ void gradient_row(const K& k, const ConsistentInput& in, const ConsistentSystem&
     for (auto& t : row.terms) t.second = B.solve(t.second);
     row.constant = B.solve(row.constant);
   }
-  if (surface_split) row.constant -= (beta / n_i) * in.split_gravity;
+  if (surface_split) row.constant -= (beta / n_i) * in.split_gravity_at(i);
   scale_by_porosity();
 }
 

@@ -48,9 +48,14 @@ PpeResult PpeSolver::solve(const Eigen::SparseMatrix<double, Eigen::RowMajor>& A
   }
   if (!rhs.allFinite()) return PpeResult{0, std::numeric_limits<Real>::quiet_NaN(), false};
   // A right-hand side at round-off level of the operator (uniform flow in a periodic box) has
-  // no meaningful relative tolerance: the pressure does not change.
+  // no meaningful relative tolerance: the pressure does not change, unless the initial guess
+  // is no solution at all. A non-singular system then has x = 0 (up to round-off): kept is
+  // whichever of the guess and 0 leaves the smaller residual (the hydrostatic split starts
+  // from p' = p - p_h with p = 0 at t = 0, a guess of -p_h, where its right-hand side is only
+  // round-off, as with the local level of numerics.ppe.split_level).
   if (rhs.norm() <= 1e-13 * A.norm() * std::max(1.0, x.lpNorm<Eigen::Infinity>())) {
-    if (rhs.squaredNorm() == 0.0) x.setZero();
+    if (rhs.squaredNorm() == 0.0 || (!singular && (rhs - A * x).norm() > rhs.norm()))
+      x.setZero();
     return PpeResult{0, 0.0, true};
   }
   using Mat = Eigen::SparseMatrix<double, Eigen::RowMajor>;

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 
 #include "porosph/boundary/free_surface.hpp"
 #include "porosph/boundary/walls.hpp"
@@ -202,6 +201,7 @@ void ProjectionSolver::update_eddy_viscosity(const ParticleStore& ps) {
 void ProjectionSolver::predictor(ParticleStore& ps, Real dt) {
   ScopedPhase timer(timers_, Phase::predictor);
   const PairContext ctx = pair_context(ps);
+  if (local_level()) level_.update(ps, p_.periodicity, p_.dx, p_.rho0);
   extrapolate_wall_velocity(kernel_, ctx, ps);
   accel_.assign(ps.size(), VecD{});
   const bool turbulent = p_.turbulence == TurbulenceKind::smagorinsky;
@@ -215,7 +215,8 @@ void ProjectionSolver::predictor(ParticleStore& ps, Real dt) {
       ps.u0[i] = ps.u[i];
       if (ps.kind[i] != ParticleKind::fluid) return;
       const VecD f =
-          body + viscous_acceleration_morris1997(k, ctx, ps, i, p_.nu, p_.rho0, p_.eta2(),
+          (local_level() ? body_force() - split_gravity_at(ps.r[i]) : body) +
+          viscous_acceleration_morris1997(k, ctx, ps, i, p_.nu, p_.rho0, p_.eta2(),
                                                        turbulent ? &nu_t_ : nullptr);
       accel_[i] = f;
     });
@@ -251,6 +252,22 @@ void ProjectionSolver::predictor(ParticleStore& ps, Real dt) {
   }
   // The projection works at r*: reference density n(r*) rho0, free surface, gradient factor.
   update_porosity(ps);
+}
+
+Real ProjectionSolver::split_pressure(const VecD& r) const {
+  if (!local_level()) return p_.hydrostatic_pressure(r);
+  Real slope = 0;
+  const Real eta = level_.at(r[0], slope);
+  return -p_.rho0 * p_.split_gravity()[1] * (eta - r[1]);
+}
+
+VecD ProjectionSolver::split_gravity_at(const VecD& r) const {
+  VecD g = p_.split_gravity();
+  if (!local_level()) return g;
+  Real slope = 0;
+  (void)level_.at(r[0], slope);
+  g[0] -= g[1] * slope;
+  return g;
 }
 
 void ProjectionSolver::update_porosity(ParticleStore& ps) const {
@@ -382,14 +399,21 @@ void ProjectionSolver::consistent_projection(ParticleStore& ps, Real dt, StepSta
       dirichlet_.assign(ps.size(), 0.0);
       for_each_particle(ps.size(), [&](std::size_t i) {
         if (ps.kind[i] == ParticleKind::fluid && ps.surface[i])
-          dirichlet_[i] = -p_.hydrostatic_pressure(ps.r[i]);
+          dirichlet_[i] = -split_pressure(ps.r[i]);
       });
       in.dirichlet = &dirichlet_;
       hydrostatic_.resize(ps.size());
       for_each_particle(ps.size(),
-                        [&](std::size_t i) { hydrostatic_[i] = p_.hydrostatic_pressure(ps.r[i]); });
+                        [&](std::size_t i) { hydrostatic_[i] = split_pressure(ps.r[i]); });
       in.hydrostatic = &hydrostatic_;
       in.split_gravity = p_.split_gravity();
+      if (local_level()) {
+        split_gravity_.resize(ps.size());
+        for_each_particle(ps.size(), [&](std::size_t i) {
+          split_gravity_[i] = split_gravity_at(ps.r[i]);
+        });
+        in.split_gravity_field = &split_gravity_;
+      }
     }
     // With no free-surface particle (closed or wall-bounded periodic channel) the pressure
     // level is free, but the symmetric gradient of a constant is not zero (G 1 != 0 wherever
@@ -441,7 +465,7 @@ void ProjectionSolver::consistent_projection(ParticleStore& ps, Real dt, StepSta
   Eigen::VectorXd volume(nu);
   for (Eigen::Index k = 0; k < nu; ++k) {
     const std::size_t i = csys_.slot_of_unknown[static_cast<std::size_t>(k)];
-    ppe_x_[k] = ps.p[i] - (p_.hydrostatic_split ? p_.hydrostatic_pressure(ps.r[i]) : 0.0);
+    ppe_x_[k] = ps.p[i] - (p_.hydrostatic_split ? split_pressure(ps.r[i]) : 0.0);
     volume[k] = ps.m[i] / ps.rho[i];
   }
   // With amg_pcg: a fresh hierarchy every step from the lightly filtered matrix
@@ -464,10 +488,11 @@ void ProjectionSolver::consistent_projection(ParticleStore& ps, Real dt, StepSta
     const std::size_t i = csys_.slot_of_fluid[f];
     const VecD g{{grad[static_cast<Eigen::Index>(2 * f)], grad[static_cast<Eigen::Index>(2 * f + 1)]}};
     ps.u[i] -= (dt * drag_scale_[i]) * g;
-    ps.grad_p[i] = ps.rho[i] * g / ps.n[i] + grad_ph;
+    ps.grad_p[i] = ps.rho[i] * g / ps.n[i] +
+                   (local_level() ? p_.rho0 * split_gravity_at(ps.r[i]) : grad_ph);
   });
   if (p_.hydrostatic_split)  // back to the full pressure p = p' + p_h
-    for_each_particle(ps.size(), [&](std::size_t i) { ps.p[i] += p_.hydrostatic_pressure(ps.r[i]); });
+    for_each_particle(ps.size(), [&](std::size_t i) { ps.p[i] += split_pressure(ps.r[i]); });
   advance_positions(ps, dt);
 }
 

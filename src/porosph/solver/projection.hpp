@@ -15,6 +15,7 @@
 #include "porosph/solver/consistent_projection.hpp"
 #include "porosph/solver/ppe.hpp"
 #include "porosph/solver/solver_params.hpp"
+#include "porosph/solver/surface_level.hpp"
 
 namespace porosph {
 
@@ -136,6 +137,17 @@ class ProjectionSolver {
   /// (1 in clear water and on walls); the corrector scales the pressure acceleration by it, so
   /// that pressure and drag are implicit together (docs/porous.md §5).
   std::vector<Real> drag_scale_;
+  std::vector<VecD> split_gravity_;  ///< grad p_h / rho0 per slot (split_level local)
+  /// numerics.ppe.split_level local: the water's level of this step (from the positions at
+  /// the start of the predictor), and p_h, grad p_h / rho0 of the split from it.
+  SurfaceLevel level_;
+  [[nodiscard]] bool local_level() const {
+    return p_.hydrostatic_split && p_.split_level == SplitLevelKind::local;
+  }
+  /// p_h at r: rho0 g_s . (r - r_level) with the initial level, rho0 |g_s| (eta(x) - y) local.
+  [[nodiscard]] Real split_pressure(const VecD& r) const;
+  /// grad p_h / rho0 at r: g_s with the initial level; g_s + |g_s| eta'(x) e_x local.
+  [[nodiscard]] VecD split_gravity_at(const VecD& r) const;
   /// ps.n and ps.zone of fluid particles from the porosity field at the current positions.
   void update_porosity(ParticleStore& ps) const;
 };

@@ -40,6 +40,9 @@ struct SolverParams {
   /// predictor (docs/decisions/0007-hydrostatic-split.md).
   bool hydrostatic_split = false;
   Real hydrostatic_level = 0.0;  ///< [m], the top of the water at t = 0 (app/simulation.cpp)
+  /// numerics.ppe.split_level: local replaces hydrostatic_level by the water's level eta(x)
+  /// of each step, so that p_h = rho0 |g| (eta(x) - y) and the predictor keeps -|g| eta'(x).
+  SplitLevelKind split_level = SplitLevelKind::initial;
   Real ppe_tolerance = 1.0e-6;
   int ppe_max_iterations = 2000;
   Real damping_duration = 0.0;   ///< initial velocity damping acts while t < this [s]

@@ -79,14 +79,15 @@ struct ConsistentInput {
   /// would otherwise fall without gravity (docs/decisions/0007-hydrostatic-split.md).
   const std::vector<Real>* hydrostatic = nullptr;
   VecD split_gravity{};
-  /// With a regional split (SolverParams::split_region): per slot, the gravity the split takes
-  /// out at that particle (grad p_ref / rho0); nullptr: split_gravity everywhere.
+  /// With the split on the water's local level (numerics.ppe.split_level: local): per slot, the
+  /// gravity the split takes out at that particle, grad p_h / rho0 = g_s + |g| eta'(x) e_x;
+  /// nullptr: split_gravity everywhere.
   const std::vector<VecD>* split_gravity_field = nullptr;
   [[nodiscard]] VecD split_gravity_at(std::size_t i) const {
     return split_gravity_field != nullptr ? (*split_gravity_field)[i] : split_gravity;
   }
   /// The gravity of the walls' extrapolation at slot w: gravity, less the difference between
-  /// the field and split_gravity where a regional split varies.
+  /// the field and split_gravity where the local level slopes.
   [[nodiscard]] VecD gravity_at(std::size_t w) const {
     return split_gravity_field != nullptr ? gravity + split_gravity - (*split_gravity_field)[w]
                                           : gravity;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 
 #include "porosph/boundary/free_surface.hpp"
 #include "porosph/boundary/walls.hpp"

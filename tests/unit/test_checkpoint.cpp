@@ -135,6 +135,9 @@ TEST_F(Checkpoints, FingerprintIgnoresOnlyWhatAResumeMayChange) {
   b.output.directory = "elsewhere";
   b.output.checkpoint_interval = 1;
   EXPECT_EQ(case_fingerprint(a), case_fingerprint(b));
+  // Named by another path (relative, absolute, the run's case.resolved.yaml): the same case.
+  b.source_file = "/elsewhere/out/case.resolved.yaml";
+  EXPECT_EQ(case_fingerprint(a), case_fingerprint(b));
   b.physics.viscosity *= 2;
   EXPECT_NE(case_fingerprint(a), case_fingerprint(b));
 }

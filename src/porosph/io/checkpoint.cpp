@@ -131,6 +131,9 @@ std::uint64_t case_fingerprint(const CaseSpec& spec) {
   s.output.directory.clear();  // (assigning a literal trips GCC 12's bogus -Wrestrict)
   s.output.checkpoint_interval = 0;
   s.time.end = 1;
+  // The file the case was read from is no part of the case: a resume may name the case by
+  // another path, or give the run's own case.resolved.yaml (as the refusal message offers).
+  s.source_file.clear();
   return fnv1a64(case_to_yaml(s));
 }
 

@@ -24,12 +24,13 @@
 #    section), uniform target U0 (the paper gives one inflow speed, its Fig. 3 a near-uniform
 #    exit profile), tau = 0.2 s (a particle spends ~3.8 s, 19 tau, in the zone).
 #  - turbulence: Smagorinsky SPS, Cs = 0.12 (METHOD.md §5): Re = U0 D / nu ~ 29,000.
-#  - scheme: porosph's default projection (consistent operator, divergence source, symmetric
-#    gradient) with Fickian shifting, PPE by AMG-PCG to 1e-3 (docs/flumes.md "Discharge
-#    drive"): of 15 schemes tried on a free-surface current over a bed wall it is the only one
-#    that ran 3 s; none is yet stable for a long run
-#    (the paper's Shao & Lo scheme blows up in the first fluid row above the bed within 2 s;
-#    docs/flumes.md "Scheme").
+#  - scheme: the consistent projection with the symmetric gradient and Fickian shifting, PPE by
+#    AMG-PCG to 1e-3 (docs/flumes.md "Scheme", "Discharge drive"); the hydrostatic split on the
+#    water's local level with its 6 dx surface layer, which takes the symmetric gradient's noise
+#    of the hydrostatic pressure away from the bed, and a tenth of the density-invariant source,
+#    which holds the water at rho0 (without it the water expanded by 5 % in 10 s; docs/flumes.md
+#    "The water expands", 2026-12-14). The paper's Shao & Lo scheme blows up in the first fluid
+#    row above the bed within 2 s (docs/flumes.md "Scheme").
 #  - the porous zone reaches 3 layers into the bed so that the bed under the block is no
 #    porous/clear interface (as cases/porous_dambreak_liu1999.yaml).
 name: chan2007_n0349
@@ -45,7 +46,8 @@ numerics:
   cfl: 0.2
   dt_max: 0.005
   pressure_gradient: symmetric
-  ppe: {operator: consistent, source: divergence, solver: amg_pcg, tolerance: 1.0e-3}
+  ppe: {operator: consistent, source: mixed, mixed_weight: 0.1, solver: amg_pcg, tolerance: 1.0e-3,
+        hydrostatic_split: true, split_level: local}
   shifting: {enabled: true, coefficient: 2.0}
 fluid:
   - box: {min: [0, 0], max: [6.0, 0.22]}

@@ -22,8 +22,9 @@
 #    re-enters; tau = 1 s (a particle spends ~8 s, 8 tau, in the zone).
 #  - turbulence: Smagorinsky SPS, Cs = 0.12 (METHOD.md §5): Re = U0 D / nu = 2.4e6.
 #  - scheme: as the verification flume (cases/chan2007_n0349.yaml, docs/flumes.md "Scheme"):
-#    the default projection with shifting, PPE by AMG-PCG to 1e-3 (docs/flumes.md
-#    "Discharge drive"); its particle noise grows over a long run.
+#    the consistent projection with shifting, PPE by AMG-PCG to 1e-3, the hydrostatic split on
+#    the local level with its surface layer and a tenth of the density-invariant source (without
+#    it the water expanded by 8 % in 30 s; docs/flumes.md "The water expands", 2026-12-14).
 #  - the porous zone reaches 3 wall layers into the bed (no porous/clear interface at the bed).
 #  - dt_max 0.02 s (the CFL limit 0.2 h / 1.3 m/s is 0.02 s at dx = 0.1 m).
 #  - h_over_dx 2.5 (the largest allowed): at n = 0.125 the block's lattice spacing is
@@ -43,7 +44,8 @@ numerics:
   cfl: 0.2
   dt_max: 0.02
   pressure_gradient: symmetric
-  ppe: {operator: consistent, source: divergence, solver: amg_pcg, tolerance: 1.0e-3}
+  ppe: {operator: consistent, source: mixed, mixed_weight: 0.1, solver: amg_pcg, tolerance: 1.0e-3,
+        hydrostatic_split: true, split_level: local}
   shifting: {enabled: true, coefficient: 2.0}
 fluid:
   - box: {min: [0, 0], max: [60.0, 2.4]}

@@ -49,6 +49,10 @@ add_test(NAME post_flume_run
 add_test(NAME post_flume_paper
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/python/test_post_flume_paper.py
                  $<TARGET_FILE:porosph> ${CMAKE_CURRENT_BINARY_DIR}/post_flume_paper)
+# The standing-wave measurements (tools/standing_wave.py) on a synthetic exact linear wave.
+add_test(NAME post_standing_wave
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/python/test_standing_wave_tool.py)
+set_tests_properties(post_standing_wave PROPERTIES LABELS unit)
 # Every shipped case passes `porosph check`.
 add_test(NAME shipped_cases
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/python/test_shipped_cases.py

@@ -76,8 +76,11 @@ probes:
 )";
 
 // A periodic flume with a damping zone (flow.*, which needs a periodic x axis), and the
-// smallest such case (its zone's keys other than the required ones take their defaults).
-const char* const kFlumeCase = R"(numerics: {dx: 0.01}
+// smallest such case (its zone's keys other than the required ones take their defaults). The
+// flume takes the split on the local level, whose surface layer is a key of that variant only.
+const char* const kFlumeCase = R"(numerics:
+  dx: 0.01
+  ppe: {hydrostatic_split: true, split_level: local, split_layer: 4}
 domain: {min: [0, -0.03], max: [2, 0.5], periodic: [true, false]}
 fluid: [{box: {min: [0, 0], max: [2, 0.2]}}]
 flow:
@@ -383,6 +386,14 @@ const BadCase kBadCases[] = {
      "numerics: {dx: 0.01, ppe: {hydrostatic_split: true, split_level: locale}}\n" MIN_DOMAIN
          MIN_FLUID MIN_TIME,
      "numerics.ppe.split_level", "unknown choice 'locale', allowed: initial, local", 1},
+    {"split_layer_without_local_level",
+     "numerics: {dx: 0.01, ppe: {hydrostatic_split: true, split_layer: 4}}\n" MIN_DOMAIN
+         MIN_FLUID MIN_TIME,
+     "numerics.ppe.split_layer", "needs numerics.ppe.split_level: local", 1},
+    {"split_layer_negative",
+     "numerics: {dx: 0.01, ppe: {hydrostatic_split: true, split_level: local, split_layer: -1}}\n"
+         MIN_DOMAIN MIN_FLUID MIN_TIME,
+     "numerics.ppe.split_layer", "must be >= 0, got -1", 1},
     {"hydrostatic_split_not_bool",
      "numerics: {dx: 0.01, ppe: {hydrostatic_split: maybe}}\n" MIN_DOMAIN MIN_FLUID MIN_TIME,
      "numerics.ppe.hydrostatic_split", "", 1},
@@ -742,10 +753,17 @@ YAML::Node lookup(const YAML::Node& node, const std::string& path) {
 TEST(CaseKeys, RegistryDefaultsAreTheCaseSpecDefaults) {
   const YAML::Node minimal = YAML::Load(case_to_yaml(load_case_from_string(kMinimalCase, "m")));
   const YAML::Node flume = YAML::Load(case_to_yaml(load_case_from_string(kMinimalFlumeCase, "f")));
+  const YAML::Node local = YAML::Load(case_to_yaml(load_case_from_string(
+      "numerics: {dx: 0.01, ppe: {hydrostatic_split: true, split_level: local}}\n"
+      "domain: {min: [0, 0], max: [1, 1]}\nfluid: [{box: {min: [0, 0], max: [0.5, 0.5]}}]\n"
+      "time: {end: 1}\n",
+      "l")));
   int checked = 0;
   for (const auto& k : case_key_docs()) {
-    // flow.* exists only in a periodic flume.
-    const YAML::Node& resolved = k.path.rfind("flow.", 0) == 0 ? flume : minimal;
+    // flow.* exists only in a periodic flume, numerics.ppe.split_layer only with the local level.
+    const YAML::Node& resolved = k.path.rfind("flow.", 0) == 0                 ? flume
+                                 : k.path == "numerics.ppe.split_layer" ? local
+                                                                        : minimal;
     if (k.type == "map" || k.default_value == "required" || k.path.find('[') != std::string::npos ||
         k.path.find('.') == std::string::npos) {
       continue;

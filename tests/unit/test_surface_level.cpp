@@ -1,7 +1,8 @@
 // SurfaceLevel (solver/surface_level): the water's level eta(x) of the hydrostatic split with
 // numerics.ppe.split_level: local. Oracles: a flat lattice (its top row, exactly), the
 // derivative of the curve it returns (central differences), a cosine surface (within the
-// lattice's staircase), and a particle of spray that must not count.
+// lattice's staircase), and a particle of spray that must not count. The surface layer's
+// profile split_depth / split_weight: its own derivative (central differences), its ends.
 
 #include <gtest/gtest.h>
 
@@ -116,6 +117,32 @@ TEST(SurfaceLevel, OpenTankUsesTheWatersExtentAndIsFlatBeyondIt) {
   EXPECT_LT(left, right);
   // The level rises by the surface's 0.05 m over the tank (in dx steps: compare the mean).
   EXPECT_NEAR((level.at(0.9, s_mid) - level.at(0.1, s_mid)) / 0.8, 0.05, 0.015);
+}
+
+// The surface layer of the split: S(d) = split_depth, s(d) = split_weight = S'(d); p_h = rho0
+// |g| S(eta - y) and grad p_h share s, so s must be S's derivative, and the layer must join the
+// plain split (S = d, s = 1) and the unsplit water above the level (S = s = 0) with C1 ends.
+TEST(SplitLayer, WeightIsTheDerivativeOfTheDepthAndTheEndsAreC1) {
+  constexpr Real kLayer = 0.06, kStep = 1e-6;
+  for (Real d = -0.02; d <= 0.1; d += 0.0017) {
+    const Real numeric =
+        (split_depth(d + kStep, kLayer) - split_depth(d - kStep, kLayer)) / (2 * kStep);
+    EXPECT_NEAR(split_weight(d, kLayer), numeric, 1e-6) << "d = " << d;
+  }
+  EXPECT_EQ(split_depth(-0.01, kLayer), 0.0);
+  EXPECT_EQ(split_weight(-0.01, kLayer), 0.0);
+  EXPECT_NEAR(split_depth(1e-9, kLayer), 0.0, 1e-15);
+  EXPECT_NEAR(split_weight(1e-9, kLayer), 0.0, 1e-6);
+  EXPECT_NEAR(split_depth(kLayer - 1e-12, kLayer), kLayer, 1e-10);
+  EXPECT_NEAR(split_weight(kLayer - 1e-12, kLayer), 1.0, 1e-9);
+  EXPECT_EQ(split_depth(0.2, kLayer), 0.2);
+  EXPECT_EQ(split_weight(0.2, kLayer), 1.0);
+  // Without a layer: the plain split everywhere.
+  EXPECT_EQ(split_depth(-0.01, 0.0), -0.01);
+  EXPECT_EQ(split_weight(0.01, 0.0), 1.0);
+  // p' = p - p_h of hydrostatic water, rho0 |g| (d - S(d)), peaks at d = layer / 3 at 4/27 of
+  // the layer's depth: the pressure left to the unknown within the layer.
+  EXPECT_NEAR(kLayer / 3 - split_depth(kLayer / 3, kLayer), 4.0 / 27.0 * kLayer, 1e-12);
 }
 
 }  // namespace

@@ -46,12 +46,14 @@ constexpr const char* kFlumeNumerics =
     "pressure_gradient: corrected, "
     "ppe: {operator: consistent, source: divergence, reference: inflow, tolerance: 1.0e-6}";
 // The scheme of the shipped flume cases (cases/chan2007_n0349.yaml, docs/flumes.md "Scheme"):
-// the consistent projection with the symmetric gradient and shifting; the PPE here by AMG to
-// 1e-5 (the cases solve it to 1e-3 since 2026-12-13, with the same statistics: docs/flumes.md
-// "Discharge drive").
+// the consistent projection with the symmetric gradient and shifting, the hydrostatic split on
+// the water's local level with its surface layer, and a tenth of the density-invariant source
+// (docs/flumes.md "The water expands"); the PPE here by AMG to 1e-5 (the cases solve it to
+// 1e-3 since 2026-12-13, with the same statistics: docs/flumes.md "Discharge drive").
 constexpr const char* kShippedNumerics =
     "pressure_gradient: symmetric, "
-    "ppe: {operator: consistent, source: divergence, solver: amg_pcg, tolerance: 1.0e-5}, "
+    "ppe: {operator: consistent, source: mixed, mixed_weight: 0.1, solver: amg_pcg, "
+    "tolerance: 1.0e-5, hydrostatic_split: true, split_level: local}, "
     "shifting: {enabled: true, coefficient: 2.0}";
 
 struct Channel {
@@ -94,15 +96,26 @@ time: {{end: 100}}
                                                          : std::string()));
 }
 
-/// Mass-weighted mean U of the fluid.
-Real mean_u(const ParticleStore& ps) {
-  Real m = 0, mu = 0;
+/// Mass-weighted mean over the fluid of f(i).
+template <class F>
+Real fluid_mass_mean(const ParticleStore& ps, F f) {
+  Real m = 0, mf = 0;
   for (std::size_t i = 0; i < ps.size(); ++i) {
     if (ps.kind[i] != ParticleKind::fluid) continue;
     m += ps.m[i];
-    mu += ps.m[i] * ps.u[i][0];
+    mf += ps.m[i] * f(i);
   }
-  return mu / m;
+  return mf / m;
+}
+
+/// Mass-weighted mean U of the fluid.
+Real mean_u(const ParticleStore& ps) {
+  return fluid_mass_mean(ps, [&](std::size_t i) { return ps.u[i][0]; });
+}
+
+/// Height of the fluid's centre of mass.
+Real centre_height(const ParticleStore& ps) {
+  return fluid_mass_mean(ps, [&](std::size_t i) { return ps.r[i][1]; });
 }
 
 /// The area under the free surface of a channel on a bed at y = 0 (periodic along x): columns
@@ -463,6 +476,10 @@ TEST(flume, OpenChannelKeepsVolumeAndSteadyVelocity) {
 /// What a 10 s current through the paper's block measures (issue 3 item 4, issue 4 item 1).
 struct BlockRun {
   Real worst_volume = 0;     ///< largest |V - V0| / V0 of the summation volume
+  /// Largest |y_c - y_c0| / y_c0 of the water's centre of mass: the summation volume counts a
+  /// particle below n rho0 as n rho0 (a free-surface particle's rho* is short), so it cannot
+  /// see water that expands; its height can (surface waves move it to second order only).
+  Real worst_rise = 0;
   Real band_expected = 0;    ///< integral of n / dx^2 over the interface band
   Real worst_band = 0;       ///< largest |count - expected| / expected of the 1 s means
   Real worst_band_step = 0;  ///< the same per step
@@ -518,6 +535,7 @@ const BlockRun& porous_block_run() {
     // row of the stream over the block top flickers across the band's edge from step to step;
     // clustering or a void would persist over a window.
     const Real vol0 = sim.totals().volume;
+    const Real yc0 = centre_height(sim.particles());
     struct Window {
       Real t = 0, sum = 0;
       void add(Real dt, Real v) { t += dt, sum += dt * v; }
@@ -526,6 +544,7 @@ const BlockRun& porous_block_run() {
     test::run_until(sim, 10.0, [&](const Simulation& s, const StepStats& st) {
       out.worst_volume = std::max(out.worst_volume, std::abs(s.totals().volume - vol0) / vol0);
       const auto& ps = s.particles();
+      out.worst_rise = std::max(out.worst_rise, std::abs(centre_height(ps) - yc0) / yc0);
       int count = 0;
       for (std::size_t i = 0; i < ps.size(); ++i)
         if (ps.kind[i] == ParticleKind::fluid && in_band(ps.r[i])) ++count;
@@ -548,11 +567,12 @@ const BlockRun& porous_block_run() {
       }
     });
     out.inflow_mean /= n_inflow;
-    fmt::print("porous block: volume change {:.3e}; interface band holds {:.1f} particles "
+    fmt::print("porous block: volume change {:.3e}, centre of mass moved {:.3e}; interface "
+               "band holds {:.1f} particles "
                "expected, largest deviation of the {} 1 s means {:.3f} (per step {:.3f}); "
                "inflow after 3 s: mean {:.5f} m/s, largest deviation of the {} 1 s means "
                "{:.2f} % of U0; mean U {:.4f} m/s\n",
-               out.worst_volume, expected, out.band_windows, out.worst_band,
+               out.worst_volume, out.worst_rise, expected, out.band_windows, out.worst_band,
                out.worst_band_step, out.inflow_mean, out.inflow_windows,
                100 * out.worst_inflow / c.u0, mean_u(sim.particles()));
     return out;
@@ -566,6 +586,7 @@ TEST(flume, PorousBlockCurrentKeepsVolumeAndInflow) {
   // within 0.67 % of U0, mean 0.1299 m/s (before it: 0.43 %, 1.31 %, 0.1298 m/s).
   const BlockRun& r = porous_block_run();
   EXPECT_LT(r.worst_volume, 0.005);
+  EXPECT_LT(r.worst_rise, 0.005);
   EXPECT_EQ(r.inflow_windows, 7);
   EXPECT_LT(r.worst_inflow, 0.02 * r.u0);
   EXPECT_NEAR(r.inflow_mean, r.u0, 0.01 * r.u0);

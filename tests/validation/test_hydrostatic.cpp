@@ -95,16 +95,35 @@ TEST(Hydrostatic, SplitKeepsTheDefaultGradientAtRestInviscid) {
   EXPECT_EQ(r.fluid_after, r.fluid_before);
 }
 
-// The split on the water's own level (numerics.ppe.split_level: local): a flat surface at rest
-// gives the level of its top row in every bin, p_h the field of the fixed level, and the same
-// rest to round-off.
+// The split on the water's own level (numerics.ppe.split_level: local) reaching the level
+// (split_layer: 0): a flat surface at rest gives the level of its top row in every bin, p_h the
+// field of the fixed level, and the same rest to round-off.
 TEST(Hydrostatic, LocalLevelSplitKeepsTheDefaultGradientAtRestInviscid) {
   const CaseSpec spec = test::case_from_yaml(tank_case(
-      "{dx: 0.005, dt_max: 2.0e-3, ppe: {hydrostatic_split: true, split_level: local}}", "1.0e-6"));
+      "{dx: 0.005, dt_max: 2.0e-3, ppe: {hydrostatic_split: true, split_level: local, "
+      "split_layer: 0}}",
+      "1.0e-6"));
   ASSERT_EQ(spec.numerics.ppe.split_level, SplitLevelKind::local);
   const StillResult r = run_tank(spec, 1.0);
   EXPECT_NEAR(r.p_bottom, kRho * kG * (kH - 0.0025), 1e-9 * kRho * kG * kH);
   EXPECT_LT(r.max_speed, 1e-9 * std::sqrt(kG * kH));
+  EXPECT_EQ(r.fluid_after, r.fluid_before);
+}
+
+// With its surface layer (split_layer 6, the default) the water within the layer is computed
+// as without the split: its p' (up to 4/27 rho0 g of the layer's depth) meets the symmetric
+// gradient's error near the surface, and inviscid water at rest carries a noise of a few per
+// cent of sqrt(g H) as with the default scheme (largest speed 0.036-0.044 m/s over 1-3 s in
+// this tank, the default scheme 0.011-0.023; docs/flumes.md "The water expands"). The viscous
+// check of the default scheme holds it to the same bounds: hydrostatic pressure, max speed
+// under 1 % of sqrt(g H) (measured 3.8e-4 m/s, the default scheme 2.6e-4).
+TEST(Hydrostatic, LocalLevelSplitWithItsSurfaceLayerViscous) {
+  const CaseSpec spec = test::case_from_yaml(tank_case(
+      "{dx: 0.005, dt_max: 2.0e-3, ppe: {hydrostatic_split: true, split_level: local}}", "1.0e-2"));
+  ASSERT_EQ(spec.numerics.ppe.split_layer, 6.0);
+  const StillResult r = run_tank(spec, 1.0);
+  EXPECT_NEAR(r.p_bottom, kRho * kG * kH, 0.03 * kRho * kG * kH);
+  EXPECT_LT(r.max_speed, 0.01 * std::sqrt(kG * kH));
   EXPECT_EQ(r.fluid_after, r.fluid_before);
 }
 

@@ -8,11 +8,14 @@
 // surface slope.)
 //
 // Two schemes: the default projection of the flumes (symmetric gradient, divergence source,
-// shifting) and the hydrostatic split on the water's local level (numerics.ppe.split_level:
-// local, docs/decisions/0007-hydrostatic-split.md). Only the period is asserted. The amplitude,
-// constant in linear theory at this viscosity (decay rate 2 nu k^2 = 8e-5 1/s), is not: the
-// default scheme loses about a quarter of the mode per period and the split gains several per
-// cent per period (docs/flumes.md "A standing wave"); both are open problems, not tolerances.
+// shifting) and the hydrostatic split on the water's local level with its surface layer
+// (numerics.ppe.split_level: local, split_layer 6; docs/decisions/0007-hydrostatic-split.md).
+// Both must have the period. The amplitude is constant in linear theory at this viscosity
+// (decay rate 2 nu k^2 = 8e-5 1/s): the split must keep the mode's extreme after one period
+// within 5 % of the first. The default scheme is not held to it: it loses about a quarter of
+// the mode per period, into noise at the bed (docs/flumes.md "A standing wave"); an open
+// problem, not a tolerance. Without the surface layer (split_layer 0) the split gains 7-13 %
+// per period.
 
 #include <gtest/gtest.h>
 
@@ -61,7 +64,12 @@ Real linear_period() {
 /// Zero crossings of <u sin(k x)> over the fluid, by linear interpolation between steps; the
 /// crossings and the mode's extremes between them are printed (docs/flumes.md "A standing
 /// wave").
-std::vector<Real> mode_crossings(const std::string& ppe, Real t_end) {
+struct ModeHistory {
+  std::vector<Real> crossings;  ///< zero crossings of <u sin kx> [s]
+  std::vector<Real> extremes;   ///< its extreme before the first crossing and between crossings
+};
+
+ModeHistory mode_history(const std::string& ppe, Real t_end) {
   Simulation sim(test::case_from_yaml(wave_case(ppe)));
   const Real k = 2 * M_PI / kLength;
   auto mode = [&](const Simulation& s) {
@@ -92,25 +100,30 @@ std::vector<Real> mode_crossings(const std::string& ppe, Real t_end) {
   std::printf("\n  extremes of <u sin kx> [mm/s]:");
   for (const Real e : extremes) std::printf(" %.2f", 1e3 * e);
   std::printf("\n  linear period %.4f s\n", linear_period());
-  return crossings;
+  return {crossings, extremes};
 }
 
 class StandingWave : public test::OneThreadTest {};
 
 TEST_F(StandingWave, DefaultSchemeHasTheLinearPeriod) {
-  const std::vector<Real> c = mode_crossings(
-      "{operator: consistent, source: divergence, solver: amg_pcg, tolerance: 1.0e-5}", 1.4);
+  const std::vector<Real> c =
+      mode_history("{operator: consistent, source: divergence, solver: amg_pcg, tolerance: 1.0e-5}",
+                   1.4)
+          .crossings;
   ASSERT_GE(c.size(), 3u);
   EXPECT_NEAR(c[2] - c[0], linear_period(), 0.02 * linear_period());
 }
 
-TEST_F(StandingWave, LocalLevelSplitHasTheLinearPeriod) {
-  const std::vector<Real> c = mode_crossings(
+TEST_F(StandingWave, LocalLevelSplitHasTheLinearPeriodAndKeepsTheAmplitude) {
+  const ModeHistory m = mode_history(
       "{operator: consistent, source: divergence, solver: amg_pcg, tolerance: 1.0e-5, "
       "hydrostatic_split: true, split_level: local}",
       1.4);
-  ASSERT_GE(c.size(), 3u);
-  EXPECT_NEAR(c[2] - c[0], linear_period(), 0.02 * linear_period());
+  ASSERT_GE(m.crossings.size(), 3u);
+  EXPECT_NEAR(m.crossings[2] - m.crossings[0], linear_period(), 0.02 * linear_period());
+  // The extremes at T/4 and 5T/4, each followed by a crossing (complete).
+  ASSERT_GE(m.extremes.size(), 3u);
+  EXPECT_NEAR(m.extremes[2] / m.extremes[0], 1.0, 0.05);
 }
 
 }  // namespace

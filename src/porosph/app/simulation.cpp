@@ -219,6 +219,7 @@ SolverParams solver_params_from_case(const CaseSpec& spec) {
   p.ppe_reference = nm.ppe.reference;
   p.hydrostatic_split = nm.ppe.hydrostatic_split;
   p.split_level = nm.ppe.split_level;
+  p.split_layer = nm.ppe.split_layer * nm.dx;
   p.ppe_tolerance = nm.ppe.tolerance;
   p.ppe_max_iterations = nm.ppe.max_iterations;
   p.damping_duration = nm.damping.duration;

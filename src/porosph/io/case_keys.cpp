@@ -104,6 +104,13 @@ std::vector<CaseKeyDoc> numerics_keys() {
        "slope force -|g| eta'(x); docs/decisions/0007-hydrostatic-split.md). local needs "
        "hydrostatic_split: true.",
        "initial, local"},
+      {"numerics.ppe.split_layer", "real", "-", "6",
+       "With split_level: local, the depth below the water's level, in particle spacings, over "
+       "which the split fades in: the water within it is computed as without the split and the "
+       "water below it without the hydrostatic pressure (p_h = rho0 |g| S(eta - y), S C1, S(d) "
+       "= d below the layer; docs/decisions/0007-hydrostatic-split.md). 0: the split reaches "
+       "the level, which grows waves. Only with split_level: local.",
+       ">= 0"},
       {"numerics.ppe.tolerance", "real", "-", "1e-05",
        "Relative residual |b - Ax| / |b| at which the solve stops.", "(0, 1)"},
       {"numerics.ppe.max_iterations", "integer", "-", "5000",

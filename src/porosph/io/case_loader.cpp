@@ -518,6 +518,8 @@ PpeSpec read_ppe(const MapReader& m) {
   p.reference = read_choice(m, "reference", reference_choices(), p.reference);
   p.hydrostatic_split = m.get("hydrostatic_split", p.hydrostatic_split);
   p.split_level = read_choice(m, "split_level", split_level_choices(), p.split_level);
+  p.split_layer_given = m.has("split_layer");
+  p.split_layer = m.get("split_layer", p.split_layer);
   p.tolerance = m.get("tolerance", p.tolerance);
   p.max_iterations = m.get("max_iterations", p.max_iterations);
   p.where = SourceRef{m.path(), m.line()};
@@ -973,6 +975,9 @@ void check_hydrostatic_split(const Ctx& ctx, const CaseSpec& s) {
   if (p.split_level == SplitLevelKind::local && !p.hydrostatic_split)
     fail_at(ctx, p.where.line, p.where.path + ".split_level",
             "local needs numerics.ppe.hydrostatic_split: true (it is the level of the split)");
+  if (p.split_layer_given && p.split_level != SplitLevelKind::local)
+    fail_at(ctx, p.where.line, p.where.path + ".split_layer",
+            "is the surface layer of the local level and needs numerics.ppe.split_level: local");
 }
 
 void check_case(const Ctx& ctx, const CaseSpec& s) {
@@ -1120,7 +1125,7 @@ std::string numerics_yaml(const NumericsSpec& n) {
   return fmt::format(
       "numerics:\n  dx: {}\n  h_over_dx: {}\n  kernel: {}\n  h_scaling: {}\n  cfl: {}\n  dt_max: {}\n"
       "  dt_min: {}\n  free_surface_threshold: {}\n  wall_layers: {}\n  pressure_gradient: {}\n"
-      "  ppe:\n    operator: {}\n    source: {}\n    mixed_weight: {}\n    solver: {}\n    reference: {}\n    hydrostatic_split: {}\n    split_level: {}\n    tolerance: {}\n"
+      "  ppe:\n    operator: {}\n    source: {}\n    mixed_weight: {}\n    solver: {}\n    reference: {}\n    hydrostatic_split: {}\n    split_level: {}\n{}    tolerance: {}\n"
       "    max_iterations: {}\n"
       "  shifting:\n    enabled: {}\n    coefficient: {}\n"
       "  damping:\n    duration: {}\n    timescale: {}\n"
@@ -1132,7 +1137,12 @@ std::string numerics_yaml(const NumericsSpec& n) {
       name_of(source_choices(), n.ppe.source),
       num(n.ppe.mixed_weight), name_of(solver_choices(), n.ppe.solver),
       name_of(reference_choices(), n.ppe.reference), bool_text(n.ppe.hydrostatic_split),
-      name_of(split_level_choices(), n.ppe.split_level), num(n.ppe.tolerance),
+      name_of(split_level_choices(), n.ppe.split_level),
+      // Only the local level has a surface layer (a key the variant does not use is an error).
+      n.ppe.split_level == SplitLevelKind::local
+          ? fmt::format("    split_layer: {}\n", num(n.ppe.split_layer))
+          : std::string(),
+      num(n.ppe.tolerance),
       n.ppe.max_iterations, bool_text(n.shifting.enabled), num(n.shifting.coefficient),
       num(n.damping.duration), num(n.damping.timescale), bool_text(n.packing.enabled),
       num(n.packing.tolerance), n.packing.max_iterations);

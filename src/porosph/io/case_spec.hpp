@@ -116,6 +116,8 @@ struct PpeSpec {
   PpeReferenceKind reference = PpeReferenceKind::none;  ///< numerics.ppe.reference
   bool hydrostatic_split = false;  ///< numerics.ppe.hydrostatic_split
   SplitLevelKind split_level = SplitLevelKind::initial;  ///< numerics.ppe.split_level
+  Real split_layer = 6;  ///< numerics.ppe.split_layer [particle spacings]; only with local
+  bool split_layer_given = false;
   Real tolerance = 1.0e-5;   ///< relative residual |b - Ax| / |b|
   int max_iterations = 5000;
   SourceRef where;  ///< the numerics.ppe map (for the checks against other sections)

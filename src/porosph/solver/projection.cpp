@@ -259,16 +259,16 @@ Real ProjectionSolver::split_pressure(const VecD& r) const {
   if (!local_level()) return p_.hydrostatic_pressure(r);
   Real slope = 0;
   const Real eta = level_.at(r[0], slope);
-  return -p_.rho0 * p_.split_gravity()[1] * (eta - r[1]);
+  return -p_.rho0 * p_.split_gravity()[1] * split_depth(eta - r[1], p_.split_layer);
 }
 
 VecD ProjectionSolver::split_gravity_at(const VecD& r) const {
   VecD g = p_.split_gravity();
   if (!local_level()) return g;
   Real slope = 0;
-  (void)level_.at(r[0], slope);
+  const Real eta = level_.at(r[0], slope);
   g[0] -= g[1] * slope;
-  return g;
+  return split_weight(eta - r[1], p_.split_layer) * g;
 }
 
 void ProjectionSolver::update_porosity(ParticleStore& ps) const {

@@ -144,9 +144,11 @@ class ProjectionSolver {
   [[nodiscard]] bool local_level() const {
     return p_.hydrostatic_split && p_.split_level == SplitLevelKind::local;
   }
-  /// p_h at r: rho0 g_s . (r - r_level) with the initial level, rho0 |g_s| (eta(x) - y) local.
+  /// p_h at r: rho0 g_s . (r - r_level) with the initial level; local: rho0 |g_s| S(eta(x) - y),
+  /// S = split_depth over the surface layer p_.split_layer (solver/surface_level.hpp).
   [[nodiscard]] Real split_pressure(const VecD& r) const;
-  /// grad p_h / rho0 at r: g_s with the initial level; g_s + |g_s| eta'(x) e_x local.
+  /// grad p_h / rho0 at r: g_s with the initial level; local: s(eta(x) - y) (g_s + |g_s|
+  /// eta'(x) e_x), s = split_weight = S'.
   [[nodiscard]] VecD split_gravity_at(const VecD& r) const;
   /// ps.n and ps.zone of fluid particles from the porosity field at the current positions.
   void update_porosity(ParticleStore& ps) const;

@@ -43,6 +43,9 @@ struct SolverParams {
   /// numerics.ppe.split_level: local replaces hydrostatic_level by the water's level eta(x)
   /// of each step, so that p_h = rho0 |g| (eta(x) - y) and the predictor keeps -|g| eta'(x).
   SplitLevelKind split_level = SplitLevelKind::initial;
+  /// numerics.ppe.split_layer * dx [m]: the depth below the local level over which the split
+  /// fades in (solver/surface_level.hpp split_depth); 0: the split reaches the level.
+  Real split_layer = 0;
   Real ppe_tolerance = 1.0e-6;
   int ppe_max_iterations = 2000;
   Real damping_duration = 0.0;   ///< initial velocity damping acts while t < this [s]

@@ -25,6 +25,24 @@
 
 namespace porosph {
 
+/// The surface layer of the local-level split: p_h = rho0 |g| split_depth(eta - y, layer),
+/// with split_depth(d) = d below the layer (d >= layer), 0 above the level (d <= 0) and
+/// 2 d^2 / layer - d^3 / layer^2 between, so that p_h is C1 and grad p_h / (rho0 |g|) carries
+/// the weight split_weight = d split_depth / dd (0 at the level, up to 4/3 within the layer, 1
+/// below it). The water within the layer is computed as without the split (its pressure is
+/// the unknown); below it the split removes the hydrostatic pressure exactly (docs/decisions/
+/// 0007-hydrostatic-split.md, "A surface layer"). layer = 0: the plain split, d everywhere.
+[[nodiscard]] inline Real split_depth(Real d, Real layer) {
+  if (layer <= 0 || d >= layer) return d;
+  if (d <= 0) return 0;
+  return d * d * (2 * layer - d) / (layer * layer);
+}
+[[nodiscard]] inline Real split_weight(Real d, Real layer) {
+  if (layer <= 0 || d >= layer) return 1;
+  if (d <= 0) return 0;
+  return d * (4 * layer - 3 * d) / (layer * layer);
+}
+
 class SurfaceLevel {
  public:
   /// Below this summation density (relative to n rho0) a particle is spray, not the surface.

@@ -27,6 +27,9 @@ from vtk.util import numpy_support  # noqa: E402
 
 from porosph_post import dambreak, io  # noqa: E402
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import synthetic_vtp  # noqa: E402
+
 DX = 0.01  # m
 TIMES = [0.0, 0.05, 0.1]  # s
 FRONTS = [0.2, 0.3, 0.4]  # m, known front of each snapshot
@@ -71,32 +74,12 @@ def lattice(front, dx=DX, height=0.05):
 def write_vtp(path, xy, kind):
     """A binary VTK XML PolyData file with points, verts and point arrays kind, pressure, velocity."""
     n = len(xy)
-    pts = np.column_stack([xy, np.zeros(n)])
-    points = vtk.vtkPoints()
-    points.SetData(numpy_support.numpy_to_vtk(pts, deep=True))
-    poly = vtk.vtkPolyData()
-    poly.SetPoints(points)
-    verts = vtk.vtkCellArray()
-    for i in range(n):
-        verts.InsertNextCell(1)
-        verts.InsertCellPoint(i)
-    poly.SetVerts(verts)
-    arrays = {
+    synthetic_vtp.write_vtp(path, xy, {
         "id": np.arange(n, dtype=np.int64),
         "kind": np.asarray(kind, dtype=np.uint8),
-        "pressure": pts[:, 0] * 100.0,
+        "pressure": np.asarray(xy)[:, 0] * 100.0,
         "velocity": np.tile([1.0, 0.0, 0.0], (n, 1)),
-    }
-    for name, values in arrays.items():
-        array = numpy_support.numpy_to_vtk(values, deep=True)
-        array.SetName(name)
-        poly.GetPointData().AddArray(array)
-    writer = vtk.vtkXMLPolyDataWriter()
-    writer.SetFileName(str(path))
-    writer.SetInputData(poly)
-    writer.SetDataModeToBinary()
-    if writer.Write() != 1:
-        raise RuntimeError(f"could not write {path}")
+    }, verts=True)
 
 
 def write_output_folder(out):

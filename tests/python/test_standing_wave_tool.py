@@ -18,13 +18,14 @@ import tempfile
 from pathlib import Path
 
 import numpy as np
-import vtk
-from vtk.util import numpy_support
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tools"))
 
 import standing_wave  # noqa: E402
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import synthetic_vtp  # noqa: E402
 
 DX, LENGTH, DEPTH, G, RHO0 = 0.01, 1.0, 0.25, 9.81, 1000.0
 K = 2 * math.pi / LENGTH
@@ -48,23 +49,9 @@ numerics:
 
 def write_vtp(path, xy, velocity, density):
     n = len(xy)
-    points = vtk.vtkPoints()
-    points.SetData(numpy_support.numpy_to_vtk(np.column_stack([xy, np.zeros(n)]), deep=True))
-    poly = vtk.vtkPolyData()
-    poly.SetPoints(points)
-    arrays = {"kind": np.zeros(n, dtype=np.uint8),
-              "velocity": np.column_stack([velocity, np.zeros(n)]),
-              "density": density}
-    for name, values in arrays.items():
-        array = numpy_support.numpy_to_vtk(values, deep=True)
-        array.SetName(name)
-        poly.GetPointData().AddArray(array)
-    writer = vtk.vtkXMLPolyDataWriter()
-    writer.SetFileName(str(path))
-    writer.SetInputData(poly)
-    writer.SetDataModeToBinary()
-    if writer.Write() != 1:
-        raise RuntimeError(f"could not write {path}")
+    synthetic_vtp.write_vtp(path, xy, {"kind": np.zeros(n, dtype=np.uint8),
+                                       "velocity": np.column_stack([velocity, np.zeros(n)]),
+                                       "density": density})
 
 
 def write_folder(out):

@@ -19,7 +19,9 @@
 #    (~1e-4 m/s^2 of a 0.13 m/s, 0.22 m deep current) and the zone: the current would gain
 #    ~2 m/s per 46 s pass. In the experiment the slope is balanced by the flume's tailwater. The
 #    damping zone shapes the inflow and a discharge drive holds it: a body force along x set
-#    by a PI law on the inflow, T = 2 s (docs/decisions/0005-damping-zone.md, 0008).
+#    by a PI law, T = 2 s, its integral on the inflow and its proportional term on the mean U
+#    of all the water (docs/decisions/0005-damping-zone.md, 0008; 1 s means within 1.09 % of
+#    U0 over 20-30 s, docs/flumes.md "The seiche").
 #  - damping zone x in [5.5, 6.0] m (2.3 depths long, 2.4 block lengths behind the X/H = 4.47
 #    section), uniform target U0 (the paper gives one inflow speed, its Fig. 3 a near-uniform
 #    exit profile), tau = 0.2 s (a particle spends ~3.8 s, 19 tau, in the zone).
@@ -61,7 +63,7 @@ porous:
 flow:
   damping_zone:
     {x_min: 5.5, x_max: 6.0, velocity: 0.13, profile: uniform, tau: 0.2, spin_up: 20,
-     drive_time: 2.0}
+     drive_time: 2.0, drive_proportional: channel}
 output:
   directory: output/chan2007_n0349
   interval: 1.0

@@ -12,14 +12,18 @@
 #    holds a depth-averaged U0 = 1.0 m/s with a rough-bed log-law profile (ks = 0.01 m,
 #    z0 = ks/30; u* = 0.053 m/s), the profile a hydraulic engineer expects of a 2.4 m deep
 #    current over a flume bed. No slope: in the periodic channel the current is driven by the
-#    damping zone and a discharge drive (a body force along x set by a PI law on the inflow,
-#    T = 2 s; docs/decisions/0005-damping-zone.md, 0008-discharge-drive.md).
+#    damping zone and a discharge drive (a body force along x, T = 2 s, set by a PI law: its
+#    integral on the inflow, its proportional term on the mean U of all the water, which damps
+#    the channel's sloshing; docs/decisions/0005-damping-zone.md, 0008-discharge-drive.md).
 #  - d50 = 0.15 m: the paper's "particle size is 0.15" read as the stone size (METHOD.md reads
 #    it as the text's dx; either way no other size is given). Wu 2020 eq. 12 (METHOD.md §2):
 #    Kp = 3.2e-7 m^2, Cf = 0.066.
 #  - damping zone x in [52, 60] m: 8 m (3.3 depths) long and 16 m behind the last section, so
 #    that the wake of the largest block (recirculation ~10 block heights) is relaxed before it
-#    re-enters; tau = 1 s (a particle spends ~8 s, 8 tau, in the zone).
+#    re-enters; tau = 0.2 s (a particle spends ~8 s, 40 tau, in the zone). With tau = 1 s a
+#    seiche between the block and the zone (period 8.9 s) moved the inflow's 1 s means by 6 %
+#    of U0; with 0.2 s and the drive on the channel's momentum they stayed within 1.73 %
+#    (docs/flumes.md "The seiche", 2026-12-14).
 #  - turbulence: Smagorinsky SPS, Cs = 0.12 (METHOD.md §5): Re = U0 D / nu = 2.4e6.
 #  - scheme: as the verification flume (cases/chan2007_n0349.yaml, docs/flumes.md "Scheme"):
 #    the consistent projection with shifting, PPE by AMG-PCG to 1e-3, the hydrostatic split on
@@ -58,15 +62,16 @@ porous:
 flow:
   damping_zone:
     {x_min: 52.0, x_max: 60.0, velocity: 1.0, profile: log_law, depth: 2.4, roughness: 0.01,
-     tau: 1.0, spin_up: 20, drive_time: 2.0}
+     tau: 0.2, spin_up: 20, drive_time: 2.0, drive_proportional: channel}
 output:
   directory: output/flume60_b12_n025
   interval: 1.0
   checkpoint_interval: 10
-  # U, V, vorticity, p and n on a grid around the block at every output time, and their
+  # U, V, vorticity, p and n on a grid from 6 m before the block to the zone (the 1.2 m block's
+  # return flow reached past 40 m, docs/flumes.md) at every output time, and their
   # means over probes.averaging: the fields and back-vortex metrics of tools/post_flume.py
   # (docs/post-processing.md); the same grid at every dx, for the convergence comparison.
-  grid: {min: [24.0, 0.05], max: [40.0, 2.35], spacing: 0.1}
+  grid: {min: [24.0, 0.05], max: [52.0, 2.35], spacing: 0.1}
 probes:
   interval: 0.2
   averaging: {start: 20, end: 100}

@@ -77,7 +77,8 @@ probes:
 
 // A periodic flume with a damping zone (flow.*, which needs a periodic x axis), and the
 // smallest such case (its zone's keys other than the required ones take their defaults). The
-// flume takes the split on the local level, whose surface layer is a key of that variant only.
+// flume takes the split on the local level, whose surface layer is a key of that variant only,
+// and the drive's proportional term on the channel (the resolved case names it only then).
 const char* const kFlumeCase = R"(numerics:
   dx: 0.01
   ppe: {hydrostatic_split: true, split_level: local, split_layer: 4}
@@ -85,7 +86,8 @@ domain: {min: [0, -0.03], max: [2, 0.5], periodic: [true, false]}
 fluid: [{box: {min: [0, 0], max: [2, 0.2]}}]
 flow:
   damping_zone: {x_min: 1.5, x_max: 2, velocity: 0.1, profile: log_law, tau: 0.2, bed: 0,
-                 depth: 0.2, roughness: 0.002, exponent: 0.2, spin_up: 5}
+                 depth: 0.2, roughness: 0.002, exponent: 0.2, spin_up: 5,
+                 drive_time: 2, drive_proportional: channel}
 time: {end: 1}
 )";
 const char* const kMinimalFlumeCase = R"(numerics: {dx: 0.01}
@@ -766,6 +768,12 @@ TEST(CaseKeys, RegistryDefaultsAreTheCaseSpecDefaults) {
                                                                         : minimal;
     if (k.type == "map" || k.default_value == "required" || k.path.find('[') != std::string::npos ||
         k.path.find('.') == std::string::npos) {
+      continue;
+    }
+    // The resolved case leaves the drive's default sensor out (checkpoints of earlier cases
+    // resume); FlumeKeysParse checks that default on the spec.
+    if (k.path == "flow.damping_zone.drive_proportional") {
+      EXPECT_FALSE(lookup(resolved, k.path)) << k.path;
       continue;
     }
     // A default that names another key (probes.interval: output.interval) is that key's value.

@@ -69,6 +69,7 @@ struct Channel {
   std::string porous;  ///< the porous: section, or empty
   std::string numerics = kFlumeNumerics;  ///< inside numerics: {dx, dt_max, ...}
   Real drive_time = 0;  ///< flow.damping_zone.drive_time (0: no drive)
+  std::string drive_proportional = "inflow";  ///< flow.damping_zone.drive_proportional
 };
 
 std::string channel_case(const Channel& c) {
@@ -92,8 +93,10 @@ time: {{end: 100}}
                      fmt::arg("dtmax", c.dt_max), fmt::arg("turb", c.turbulence), fmt::arg("num", c.numerics),
                      fmt::arg("D", c.depth), fmt::arg("ui", c.u_init), fmt::arg("porous", c.porous),
                      fmt::arg("z0", c.zone_min), fmt::arg("u0", c.u0), fmt::arg("tau", c.tau),
-                     fmt::arg("drive", c.drive_time > 0 ? fmt::format(", drive_time: {}", c.drive_time)
-                                                         : std::string()));
+                     fmt::arg("drive", c.drive_time > 0
+                                           ? fmt::format(", drive_time: {}, drive_proportional: {}",
+                                                         c.drive_time, c.drive_proportional)
+                                           : std::string()));
 }
 
 /// Mass-weighted mean over the fluid of f(i).
@@ -323,6 +326,59 @@ TEST(flume, DischargeDriveSettlesOnTheLossOfTheChannel) {
   EXPECT_EQ(d.integral, 0.0);
 }
 
+/// A channel whose mean velocity sloshes: a seiche moves the water's mean velocity
+/// U_ch = U0 + u, with the surface tilt x as its restoring force,
+///   u' = f - f_loss - w^2 x,   x' = u,
+/// while the inflow strip, near the seiche's velocity node, sees U_in = U0 + eps u. The
+/// integral (on U_in, holding f_loss) adds d(I/T^2)/dt = -eps u/T^2, so with the proportional
+/// term on U_ch: u'' + (2/T) u' + (w^2 + eps/T^2) u = 0, an envelope exp(-t/T); on U_in:
+/// u'' + (2 eps/T) u' + (w^2 + eps/T^2) u = 0, an envelope exp(-eps t/T).
+struct SeicheChannel {
+  Real w = 0.7, eps = 0.05, f_loss = 0.03, u = 0.05, x = 0;
+  void step(DischargeDrive& d, const DampingZoneParams& z, Real dt) {
+    u += dt * (d.force - f_loss - w * w * x);  // semi-implicit Euler: no damping of its own
+    x += dt * u;
+    d.update(z, z.velocity + eps * u, z.velocity + u, dt);
+  }
+};
+
+TEST(flume, DischargeDriveOnTheChannelDampsASeicheTheInflowDoesNotSee) {
+  DampingZoneParams z;
+  z.velocity = 1.0;
+  z.drive_time = 2.0;
+  z.drive_max = 10.0;
+  constexpr Real kDt = 1e-3;
+  for (const bool on_channel : {true, false}) {
+    z.drive_on_channel = on_channel;
+    SeicheChannel ch;
+    DischargeDrive d;
+    d.integral = ch.f_loss * z.drive_time * z.drive_time;  // f = f_loss at u = 0
+    d.force = ch.f_loss;
+    // Largest |u| over each period P = 2 pi / w_d of the damped oscillation,
+    // w_d^2 = w^2 + eps/T^2 - rate^2.
+    const Real T = z.drive_time;
+    const Real rate = on_channel ? 1.0 / T : ch.eps / T;
+    const Real period = 2.0 * kPi / std::sqrt(ch.w * ch.w + ch.eps / (T * T) - rate * rate);
+    const int per_period = static_cast<int>(std::lround(period / kDt));
+    std::vector<Real> peaks;
+    Real peak = 0;
+    for (int s = 1; s <= 4 * per_period; ++s) {
+      ch.step(d, z, kDt);
+      peak = std::max(peak, std::abs(ch.u));
+      if (s % per_period == 0) {
+        peaks.push_back(peak);
+        peak = 0;
+      }
+    }
+    const Real expected = std::exp(-3.0 * period * rate);  // period 4 against period 1
+    fmt::print("seiche {}: peak |u| over periods 1-4 {:.4e} {:.4e} {:.4e} {:.4e}; ratio 4/1 "
+               "{:.4e}, exp(-3 P rate) {:.4e}\n",
+               on_channel ? "drive on the channel" : "drive on the inflow", peaks[0], peaks[1],
+               peaks[2], peaks[3], peaks[3] / peaks[0], expected);
+    EXPECT_NEAR(peaks[3] / peaks[0], expected, 0.05 * expected) << on_channel;
+  }
+}
+
 TEST(flume, DischargeDriveHoldsItsLimitWithoutWindUp) {
   // The loss at U0 (0.8 m/s^2) is above drive_max (0.1): f stays at the limit and the integral
   // does not grow while it is held there; once the limit is lifted the drive recovers U0.
@@ -396,6 +452,18 @@ TEST(flume, LoaderValidatesTheDampingZone) {
   const CaseSpec dr = test::case_from_yaml(replaced("tau: 0.1", "tau: 0.1, drive_time: 2.5"));
   EXPECT_EQ(load_case_from_string(case_to_yaml(dr), "resolved.yaml").flow.damping_zone->drive_time,
             2.5);
+  // The drive's proportional sensor: the inflow by default, left out of the resolved case (its
+  // text is the checkpoints' fingerprint); the channel survives the round trip.
+  EXPECT_EQ(dr.flow.damping_zone->drive_proportional, DriveProportional::inflow);
+  EXPECT_EQ(case_to_yaml(dr).find("drive_proportional"), std::string::npos);
+  const CaseSpec dc = test::case_from_yaml(
+      replaced("tau: 0.1", "tau: 0.1, drive_time: 2.5, drive_proportional: channel"));
+  EXPECT_EQ(load_case_from_string(case_to_yaml(dc), "resolved.yaml")
+                .flow.damping_zone->drive_proportional,
+            DriveProportional::channel);
+  EXPECT_NE(error_of(replaced("tau: 0.1", "tau: 0.1, drive_time: 2, drive_proportional: outlet"))
+                .find("flow.damping_zone.drive_proportional: unknown choice 'outlet'"),
+            std::string::npos);
   // numerics.ppe.reference: inflow needs the zone and the consistent operator.
   EXPECT_NE(error_of(replaced("flow:\n  damping_zone: {x_min: 0.7, x_max: 1, velocity: 0.1, tau: 0.1}", ""))
                 .find("numerics.ppe.reference: inflow needs flow.damping_zone"),
@@ -492,13 +560,15 @@ struct BlockRun {
 
 /// 2 m x 0.2 m channel, U0 = 0.13 m/s, the paper's block (0.15 m x 0.075 m, n = 0.475,
 /// d50 = 0.01 m) at x = 0.8 m, dx = 0.0125 m, 10 s, with the shipped flumes' scheme and the
-/// discharge drive (T = 1 s). Run once, shared by the two tests below.
+/// discharge drive (T = 1 s, its proportional term on the channel's mean U as in the shipped
+/// flumes). Run once, shared by the two tests below.
 const BlockRun& porous_block_run() {
   static const BlockRun result = [] {
     BlockRun out;
     Channel c;
     c.numerics = kShippedNumerics;
     c.drive_time = 1.0;
+    c.drive_proportional = "channel";
     c.length = 2.0;
     c.depth = 0.2;
     c.dx = 0.0125;
@@ -583,7 +653,9 @@ const BlockRun& porous_block_run() {
 TEST(flume, PorousBlockCurrentKeepsVolumeAndInflow) {
   // Issue 3 item 4 (volume) and issue 4 item 1 (the inflow held within 2 %). Measured
   // 2026-12-13 (a85f6e3, AMG with aggressive coarsening): volume 0.42 %, the inflow's 1 s means
-  // within 0.67 % of U0, mean 0.1299 m/s (before it: 0.43 %, 1.31 %, 0.1298 m/s).
+  // within 0.67 % of U0, mean 0.1299 m/s (before it: 0.43 %, 1.31 %, 0.1298 m/s). With the
+  // shipped scheme of 2026-12-14 and the drive on the channel: volume 0.28 %, centre of mass
+  // 0.34 %, 1 s means within 1.33 %, mean 0.13005 m/s (the drive on the inflow: 1.53 %).
   const BlockRun& r = porous_block_run();
   EXPECT_LT(r.worst_volume, 0.005);
   EXPECT_LT(r.worst_rise, 0.005);
@@ -597,7 +669,7 @@ TEST(flume, PorousBlockCurrentKeepsVolumeAndInflow) {
 // m_j / (rho_i rho_j) of the consistent gradient (docs/porous.md §5): 9.3 % (per step 17.0 %),
 // the deficit in the porous half of the ramp over the block top; with the earlier weight
 // m_j / rho_i^2, m_j / rho_j^2 it was 11.2 % (docs/flumes.md "The interface band of the block
-// channel").
+// channel"). With the scheme of 2026-12-14 and the drive on the channel: 3.7 % (per step 13.5 %).
 TEST(flume, PorousBlockKeepsInterfaceNumberDensity) {
   const BlockRun& r = porous_block_run();
   EXPECT_EQ(r.band_windows, 10);

@@ -247,6 +247,7 @@ SolverParams solver_params_from_case(const CaseSpec& spec) {
     d.exponent = z->exponent;
     d.drive_time = z->drive_time;
     d.drive_max = z->drive_max;
+    d.drive_on_channel = z->drive_proportional == DriveProportional::channel;
   }
   return p;
 }

@@ -294,6 +294,12 @@ std::vector<CaseKeyDoc> flow_keys() {
       {"flow.damping_zone.drive_max", "real", "m/s^2", "1",
        "Largest |f| of the discharge drive (the integral stops growing while |f| is held there).",
        "> 0"},
+      {"flow.damping_zone.drive_proportional", "choice", "-", "inflow",
+       "The velocity whose error the drive's proportional term reads: the inflow, or the "
+       "channel (the mass-weighted mean U of all the water, on which f acts; it damps a "
+       "seiche whose velocity node sits at the zone). The integral term always reads the "
+       "inflow (docs/decisions/0008-discharge-drive.md).",
+       "inflow, channel"},
   };
 }
 

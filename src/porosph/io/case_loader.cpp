@@ -376,6 +376,10 @@ constexpr Choices<PorousClosure, 3> closure_choices() {
            {"engelund", PorousClosure::engelund}}};
 }
 
+constexpr Choices<DriveProportional, 2> drive_proportional_choices() {
+  return {{{"inflow", DriveProportional::inflow}, {"channel", DriveProportional::channel}}};
+}
+
 constexpr Choices<InflowProfile, 3> profile_choices() {
   return {{{"uniform", InflowProfile::uniform},
            {"log_law", InflowProfile::log_law},
@@ -638,6 +642,8 @@ DampingZoneSpec read_damping_zone(const MapReader& m) {
   z.spin_up = m.get("spin_up", z.spin_up);
   z.drive_time = m.get("drive_time", z.drive_time);
   z.drive_max = m.get("drive_max", z.drive_max);
+  z.drive_proportional = read_choice(m, "drive_proportional", drive_proportional_choices(),
+                                     z.drive_proportional);
   if (z.profile != InflowProfile::uniform && !(z.depth > 0)) {
     const std::string why = fmt::format("profile {} needs the water depth (> 0)",
                                         name_of(profile_choices(), z.profile));
@@ -1187,10 +1193,16 @@ std::string flow_yaml(const FlowSpec& f) {
   return fmt::format(
       "flow:\n  damping_zone:\n    x_min: {}\n    x_max: {}\n    velocity: {}\n    profile: {}\n"
       "    tau: {}\n    bed: {}\n    depth: {}\n    roughness: {}\n    exponent: {}\n"
-      "    spin_up: {}\n    drive_time: {}\n    drive_max: {}\n",
+      "    spin_up: {}\n    drive_time: {}\n    drive_max: {}\n{}",
       num(z.x_min), num(z.x_max), num(z.velocity), name_of(profile_choices(), z.profile),
       num(z.tau), num(z.bed), num(z.depth), num(z.roughness), num(z.exponent), num(z.spin_up),
-      num(z.drive_time), num(z.drive_max));
+      num(z.drive_time), num(z.drive_max),
+      // Written only when not the default, so that checkpoints of earlier cases still resume
+      // (the fingerprint is a hash of this text).
+      z.drive_proportional == DriveProportional::inflow
+          ? std::string()
+          : fmt::format("    drive_proportional: {}\n",
+                        name_of(drive_proportional_choices(), z.drive_proportional)));
 }
 
 }  // namespace

@@ -218,6 +218,10 @@ struct ProbesSpec {
 /// flow.damping_zone.profile
 enum class InflowProfile { uniform, log_law, power_law };
 
+/// flow.damping_zone.drive_proportional: the velocity whose error the drive's proportional term
+/// reads (docs/decisions/0008-discharge-drive.md).
+enum class DriveProportional { inflow, channel };
+
 /// flow.damping_zone: the relaxation zone of a periodic flume (physics/damping_zone.hpp,
 /// docs/decisions/0005-damping-zone.md).
 struct DampingZoneSpec {
@@ -233,6 +237,7 @@ struct DampingZoneSpec {
   Real spin_up = 0;      ///< inflow statistics of summary.json over t >= spin_up [s]
   Real drive_time = 0;   ///< time scale T of the discharge drive [s]; 0: no drive
   Real drive_max = 1.0;  ///< largest |f| of the discharge drive [m/s^2]
+  DriveProportional drive_proportional = DriveProportional::inflow;
   SourceRef where;
 };
 

@@ -57,12 +57,13 @@ void apply_damping_zone(const DampingZoneParams& z, ParticleStore& ps, Real dt) 
   });
 }
 
-void DischargeDrive::update(const DampingZoneParams& z, Real u_in, Real dt) {
+void DischargeDrive::update(const DampingZoneParams& z, Real u_in, Real u_channel, Real dt) {
   if (!(z.drive_time > 0)) return;
   const Real T = z.drive_time;
   const Real e = z.velocity - u_in;
+  const Real e_p = z.drive_on_channel ? z.velocity - u_channel : e;
   const Real trial = integral + e * dt;
-  const Real f = (2.0 / T) * e + trial / (T * T);
+  const Real f = (2.0 / T) * e_p + trial / (T * T);
   if (std::abs(f) <= z.drive_max) {
     integral = trial;
     force = f;
@@ -71,6 +72,16 @@ void DischargeDrive::update(const DampingZoneParams& z, Real u_in, Real dt) {
   force = std::copysign(z.drive_max, f);
   // Held at the limit: integrate only where that moves f back toward the band.
   if (e * f < 0) integral = trial;
+}
+
+Real channel_mean_velocity(const ParticleStore& ps) {
+  Real m = 0, mu = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.kind[i] != ParticleKind::fluid) continue;
+    m += ps.m[i];
+    mu += ps.m[i] * ps.u[i][0];
+  }
+  return m > 0 ? mu / m : 0.0;
 }
 
 InflowSample sample_inflow(const DampingZoneParams& z, const ParticleStore& ps,

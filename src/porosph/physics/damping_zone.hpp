@@ -35,6 +35,9 @@ struct DampingZoneParams {
   Real exponent = 1.0 / 7.0;  ///< p (power_law)
   Real drive_time = 0;        ///< T of the discharge drive [s]; 0: no drive
   Real drive_max = 1.0;       ///< largest |f| of the discharge drive [m/s^2]
+  /// The proportional term reads the mass-weighted mean U of all the water (the channel's
+  /// momentum, on which f acts) instead of the inflow; the integral always reads the inflow.
+  bool drive_on_channel = false;
 };
 
 /// s(x) in [0, 1]: 0 outside the zone.
@@ -67,19 +70,28 @@ struct InflowSample {
 /// along x, the same on all the water, that holds the inflow leaving the zone at U0 against the
 /// channel's losses (bed friction, the block's drag, numerical dissipation), as the pump of a
 /// laboratory flume holds its discharge. A PI law on e = U0 - U_in:
-///   f = (2/T) e + (1/T^2) int e dt,
+///   f = (2/T) e_p + (1/T^2) int e dt,
 /// critically damped with time scale T for a channel whose mean velocity obeys dU/dt = f - loss;
-/// in a steady state the integral holds f = loss. |f| <= drive_max; while f is held at the limit
-/// the integral grows only if that brings f back (conditional integration, no wind-up).
+/// in a steady state the integral holds f = loss and U_in = U0. e_p is e, or with
+/// drive_on_channel U0 - U_ch, U_ch the mass-weighted mean U of all the water: a long wave
+/// (seiche) whose velocity node sits at the zone moves U_ch but hardly U_in, so only then does
+/// the proportional term damp it. |f| <= drive_max; while f is held at the limit the integral
+/// grows only if that brings f back (conditional integration, no wind-up).
 struct DischargeDrive {
   Real force = 0;     ///< f, acting on the next step [m/s^2]
   Real integral = 0;  ///< int e dt [m]
 
-  /// Takes one step's measured inflow U_in over a step dt (no-op without drive_time).
-  void update(const DampingZoneParams& z, Real u_in, Real dt);
+  /// Takes one step's measured inflow U_in and channel mean U_ch over a step dt (no-op without
+  /// drive_time). U_ch is read only with drive_on_channel.
+  void update(const DampingZoneParams& z, Real u_in, Real u_channel, Real dt);
+  /// The same with U_ch = U_in.
+  void update(const DampingZoneParams& z, Real u_in, Real dt) { update(z, u_in, u_in, dt); }
 };
 
 [[nodiscard]] InflowSample sample_inflow(const DampingZoneParams& z, const ParticleStore& ps,
                                          const Periodicity& per, Real width);
+
+/// U_ch: the mass-weighted mean U of the fluid particles (0 without any).
+[[nodiscard]] Real channel_mean_velocity(const ParticleStore& ps);
 
 }  // namespace porosph

@@ -565,7 +565,11 @@ StepStats ProjectionSolver::step(ParticleStore& ps, Real dt_cap, Real time) {
   if (p_.damping_zone.enabled) {
     st.inflow = sample_inflow(p_.damping_zone, ps, p_.periodicity, 2.0 * p_.dx);
     st.drive = drive_.force;
-    if (st.inflow.count > 0) drive_.update(p_.damping_zone, st.inflow.u_mean, dt);
+    if (st.inflow.count > 0) {
+      const Real u_channel =
+          p_.damping_zone.drive_on_channel ? channel_mean_velocity(ps) : st.inflow.u_mean;
+      drive_.update(p_.damping_zone, st.inflow.u_mean, u_channel, dt);
+    }
   }
   return st;
 }

@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
-"""rho* / (n rho0) and speed of the fluid particles in a box, per particle output file.
+"""rho* / (n_ref rho0) and speed of the fluid particles in a box, per particle output file.
 
 For the interface checks of docs/porous.md §4.1 and docs/flumes.md "Limits": prints, for each
-VTP file given, the range of rho* / (n rho0) over the non-surface fluid particles inside the box
+VTP file given, the range of rho* / (n_ref rho0) over the non-surface fluid particles inside the box
 (x_min < x < x_max, y < y_max), where the maximum lies, how many surface-flagged particles are in
 the box and the largest speed there. A t = 0 file carries no density yet and is reported so.
+n_ref is the field `reference_porosity` where the run wrote it (numerics.porosity_reference
+kernel, docs/porous.md §12), else the porosity n.
 
     /usr/bin/python3 tools/block_density.py [--box 29.6 31.6 2.0] [--rho0 1000] OUT/vtk/*.vtp
 """
@@ -30,7 +32,8 @@ def main():
         f = read_vtp(path)
         x, y = f["points"][:, 0], f["points"][:, 1]
         box = (f["kind"] == 0) & (x > x0) & (x < x1) & (y < y1)
-        r = f["density"] / (f["porosity"] * a.rho0)
+        ref = f["reference_porosity"] if "reference_porosity" in f else f["porosity"]
+        r = f["density"] / (ref * a.rho0)
         inner = box & (f["surface"] == 0)
         name = os.path.basename(path)
         if not inner.any() or r[box].max() == 0:
@@ -38,7 +41,7 @@ def main():
             continue
         speed = np.hypot(f["velocity"][:, 0], f["velocity"][:, 1])
         i = np.where(inner)[0][np.argmax(r[inner])]
-        print(f"{name}: rho*/(n rho0) non-surface [{r[inner].min():.3f}, {r[inner].max():.3f}], "
+        print(f"{name}: rho*/(n_ref rho0) non-surface [{r[inner].min():.3f}, {r[inner].max():.3f}], "
               f"max at ({x[i]:.2f}, {y[i]:.2f}); surface-flagged {int((box & (f['surface'] == 1)).sum())}; "
               f"max speed {speed[box].max():.2f} m/s")
 

@@ -6,7 +6,7 @@ porosph_module(neighbors SOURCES neighbors/cell_list.cpp DEPS porosph_particles 
 porosph_module(operators SOURCES operators/sph_operators.cpp
                DEPS porosph_neighbors porosph_kernels)
 porosph_module(physics SOURCES physics/viscosity.cpp physics/shifting.cpp physics/porous.cpp
-                       physics/damping_zone.cpp physics/packing.cpp
+                       physics/damping_zone.cpp physics/packing.cpp physics/porosity_reference.cpp
                DEPS porosph_operators)
 porosph_module(boundary SOURCES boundary/free_surface.cpp boundary/walls.cpp
                DEPS porosph_operators)

@@ -78,9 +78,11 @@ probes:
 // A periodic flume with a damping zone (flow.*, which needs a periodic x axis), and the
 // smallest such case (its zone's keys other than the required ones take their defaults). The
 // flume takes the split on the local level, whose surface layer is a key of that variant only,
-// and the drive's proportional term on the channel (the resolved case names it only then).
+// and the drive's proportional term on the channel and the kernel reference porosity (the
+// resolved case names each only when not the default).
 const char* const kFlumeCase = R"(numerics:
   dx: 0.01
+  porosity_reference: kernel
   ppe: {hydrostatic_split: true, split_level: local, split_layer: 4}
 domain: {min: [0, -0.03], max: [2, 0.5], periodic: [true, false]}
 fluid: [{box: {min: [0, 0], max: [2, 0.2]}}]
@@ -774,6 +776,13 @@ TEST(CaseKeys, RegistryDefaultsAreTheCaseSpecDefaults) {
     // resume); FlumeKeysParse checks that default on the spec.
     if (k.path == "flow.damping_zone.drive_proportional") {
       EXPECT_FALSE(lookup(resolved, k.path)) << k.path;
+      continue;
+    }
+    if (k.path == "numerics.porosity_reference") {
+      EXPECT_FALSE(resolved["numerics"]["porosity_reference"]) << k.path;
+      EXPECT_EQ(k.default_value, "point");
+      EXPECT_EQ(load_case_from_string(kMinimalCase, "m").numerics.porosity_reference,
+                PorosityReferenceKind::point);
       continue;
     }
     // A default that names another key (probes.interval: output.interval) is that key's value.

@@ -29,6 +29,7 @@
 
 #include "../test_support_sim.hpp"
 #include "porosph/app/simulation.hpp"
+#include "porosph/core/error.hpp"
 
 namespace porosph {
 namespace {
@@ -591,6 +592,97 @@ time: {end: 1}
   ASSERT_GT(in_block, 20u);
   EXPECT_LT(max_speed, 1e-6 * std::sqrt(kGrav * H));
   EXPECT_LT(worst_p, 1e-4 * kRho * kGrav * H);
+}
+
+// A current through a low-porosity block: a 12 m periodic channel, 0.6 m of water at
+// U0 = 0.5 m/s held by the damping zone, a 0.3 m x 0.3 m block on the bed at n = 0.25 (the
+// 60 m flume's n = 0.25 block at a quarter of its size, dx = 0.05 m), h scaled with the
+// porosity and the flume scheme (cases/flume60_b12_n025.yaml). Particles laid at the number
+// density n / dx^2 sum, just inside the block's faces, to up to 1.4 n rho0: the kernel (2.6 dx)
+// is wider than the interface layer (2 dx). Compared with n(x) rho0 that reads as compression:
+// the sane band (1.5 n rho0) stops the run at step 2, t = 0.02 s, on the upstream face. Compared
+// with the kernel average of n (numerics.porosity_reference: kernel, docs/porous.md §12) the
+// water in and around the block keeps rho* within a few per cent of its reference while the
+// current passes through it, and the channel keeps its volume.
+std::string low_porosity_channel(const std::string& reference) {
+  return fmt::format(R"(
+name: low_porosity_channel
+domain: {{min: [0, -0.15], max: [12.0, 1.0], periodic: [true, false]}}
+physics: {{gravity: [0, -9.81], density: 1000, viscosity: 1.0e-6}}
+numerics:
+  dx: 0.05
+  h_scaling: porosity
+  porosity_reference: {}
+  cfl: 0.2
+  dt_max: 0.02
+  pressure_gradient: symmetric
+  ppe: {{operator: consistent, source: mixed, mixed_weight: 0.1, solver: amg_pcg, tolerance: 1.0e-3,
+        hydrostatic_split: true, split_level: local}}
+  shifting: {{enabled: true, coefficient: 2.0}}
+fluid:
+  - box: {{min: [0, 0], max: [12.0, 0.6]}}
+    initial_velocity: {{type: uniform, value: [0.5, 0]}}
+walls:
+  - tank: {{min: [0, 0], max: [12.0, 1.0], sides: [bottom]}}
+porous:
+  - box: {{min: [6.0, -0.15], max: [6.3, 0.3]}}
+    porosity: 0.25
+    d50: 0.0375
+flow:
+  damping_zone: {{x_min: 10.0, x_max: 12.0, velocity: 0.5, tau: 0.2, drive_time: 2.0,
+                 drive_proportional: channel}}
+time: {{end: 2}}
+)",
+                     reference);
+}
+
+TEST(PorousCurrent, LowPorosityBlockKeepsItsDensityWithTheKernelReference) {
+  constexpr Real kEnd = 2.0, kDx = 0.05;
+  {
+    Simulation point(test::case_from_yaml(low_porosity_channel("point")));
+    EXPECT_THROW(test::run_until(point, 0.2), InstabilityError);
+    fmt::print("point reference: stopped at t = {:.3f} s\n", point.time());
+    EXPECT_LT(point.time(), 0.1);
+  }
+  Simulation sim(test::case_from_yaml(low_porosity_channel("kernel")));
+  const auto& ps = sim.particles();
+  const Real ideal = static_cast<Real>(ps.count(ParticleKind::fluid)) * kDx * kDx;  // sum m / rho0
+  Real worst_volume = 0, lo = 1, hi = 1, block_speed = 0;
+  std::size_t steps = 0, in_block = 0;
+  test::run_until(sim, kEnd, [&](const Simulation& s, const StepStats&) {
+    ++steps;
+    worst_volume = std::max(worst_volume, std::abs(s.totals().volume / ideal - 1));
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      const VecD& r = ps.r[i];
+      if (ps.kind[i] != ParticleKind::fluid || ps.surface[i] || r[0] < 5.8 || r[0] > 6.5 ||
+          r[1] > 0.45)
+        continue;
+      const Real e = ps.rho[i] / (ps.n_ref[i] * kRho);
+      lo = std::min(lo, e);
+      hi = std::max(hi, e);
+    }
+  });
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.kind[i] != ParticleKind::fluid || ps.n[i] > 0.5) continue;
+    ++in_block;
+    block_speed = std::max(block_speed, norm(ps.u[i]));
+  }
+  fmt::print("kernel reference: {} steps to t = {:.3f} s, rho*/(n_ref rho0) around the block in "
+             "[{:.3f}, {:.3f}], volume within {:.3f} % of sum m/rho0, {} particles in the block, "
+             "fastest {:.3f} m/s\n",
+             steps, sim.time(), lo, hi, 100 * worst_volume, in_block, block_speed);
+  EXPECT_GE(sim.time(), kEnd - 1e-12);
+  // The extremes over ~100 particles and every step (measured 0.905 and 1.116): the PPE holds
+  // the divergence and corrects a tenth of the density error a step (mixed_weight 0.1), so
+  // a few per cent per particle remain; with the point reference the same particles reach 1.5.
+  EXPECT_GT(lo, 0.85);
+  EXPECT_LT(hi, 1.15);
+  // Against sum m / rho0 (measured 0.61 %, most of it the first step's).
+  EXPECT_LT(worst_volume, 0.01);
+  ASSERT_GT(in_block, 10u);
+  // The pore water moves (the block is no wall) and slower than the current over it.
+  EXPECT_GT(block_speed, 0.05);
+  EXPECT_LT(block_speed, 1.0);
 }
 
 // The same tank with the block shifted by half a cell (faces at x = 0.175, 0.325, on lattice

@@ -5,12 +5,16 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <mutex>
+#include <string>
 #include <utility>
 
 #include "porosph/app/geometry.hpp"
 #include "porosph/core/error.hpp"
 #include "porosph/core/log.hpp"
 #include "porosph/physics/packing.hpp"
+#include "porosph/physics/porosity_reference.hpp"
 
 namespace porosph {
 
@@ -58,8 +62,35 @@ namespace {
 PorosityFieldParams porosity_field_of(const CaseSpec& spec) {
   // The interface layer is two particle spacings wide, centred on the zone boundary (METHOD.md
   // §2, Wu et al. 2020 §3.3.2).
-  return PorosityFieldParams{spec.numerics.dx, spec.domain.lo, spec.domain.hi,
-                             spec.domain.periodic};
+  PorosityFieldParams fp{spec.numerics.dx, spec.domain.lo, spec.domain.hi, spec.domain.periodic,
+                         nullptr};
+  if (spec.numerics.porosity_reference == PorosityReferenceKind::kernel && !spec.porous.empty()) {
+    std::vector<PorousZone> zones;
+    for (const auto& z : spec.porous) zones.push_back(zone_parameters(z));
+    const Real h = spec.numerics.h_over_dx * spec.numerics.dx;
+    const Kernel kernel = spec.numerics.kernel == KernelKind::wendland_c2 ? Kernel{WendlandC2(h)}
+                                                                           : Kernel{CubicSpline(h)};
+    const bool scaled = spec.numerics.h_scaling == HScalingKind::porosity;
+    // The particles, the packing and the solver each ask for the field: the tables are built
+    // once per set of inputs (seconds at the lowest porosities).
+    std::string key = fmt::format("{} {} {} {} {} {} {} {} {} {}", spec.numerics.dx, h,
+                                  static_cast<int>(spec.numerics.kernel), scaled, fp.lo[0],
+                                  fp.lo[1], fp.hi[0], fp.hi[1], fp.periodic[0], fp.periodic[1]);
+    for (const PorousZone& z : zones) {
+      key += fmt::format(" | {}", z.porosity);
+      for (const Vec2& v : z.outline.vertices) key += fmt::format(" {} {}", v[0], v[1]);
+    }
+    static std::mutex mutex;
+    static std::string last_key;
+    static std::shared_ptr<const KernelPorosity> last;
+    const std::lock_guard<std::mutex> lock(mutex);
+    if (!last || key != last_key) {
+      last = std::make_shared<const KernelPorosity>(zones, fp, kernel, spec.numerics.dx, scaled);
+      last_key = key;
+    }
+    fp.kernel_reference = last;
+  }
+  return fp;
 }
 
 /// Fluid particle positions of fluid region `fs` (docs/porous.md §4): outside every porous zone
@@ -302,6 +333,7 @@ ParticleStore particles_from_case(const CaseSpec& spec) {
     for (std::size_t i = 0; i < ps.size(); ++i) {
       const PorositySample s = porosity_at(zones, ps.r[i], fp);
       ps.n[i] = s.n;
+      ps.n_ref[i] = s.n_ref;
       if (ps.kind[i] == ParticleKind::fluid) {
         ps.zone[i] = s.zone;
         continue;
@@ -362,6 +394,12 @@ void Simulation::restore(ParticleStore ps, Real time, std::int64_t steps, Real m
         "saved state has {} particles ({} fluid) but case '{}' builds {} ({} fluid)", ps.size(),
         ps.count(ParticleKind::fluid), spec_.name, ps_.size(), ps_.count(ParticleKind::fluid)));
   ps_ = std::move(ps);
+  // The checkpoint does not store n_ref (the kernel reference's tables are the case's).
+  if (!spec_.porous.empty()) {
+    const SolverParams& sp = solver_.params();
+    for (std::size_t i = 0; i < ps_.size(); ++i)
+      ps_.n_ref[i] = porosity_at(sp.porous_zones, ps_.r[i], sp.porosity_field).n_ref;
+  }
   time_ = time;
   steps_ = steps;
   solver_.set_max_accel(max_accel);
@@ -376,7 +414,7 @@ FluidTotals Simulation::totals() const {
     if (ps_.kind[i] != ParticleKind::fluid) continue;
     const Real s2 = norm2(ps_.u[i]);
     t.kinetic_energy += 0.5 * ps_.m[i] * s2;
-    t.volume += ps_.n[i] * ps_.m[i] / std::max(ps_.rho[i], ps_.n[i] * rho0);
+    t.volume += ps_.n_ref[i] * ps_.m[i] / std::max(ps_.rho[i], ps_.n_ref[i] * rho0);
     t.max_speed = std::max(t.max_speed, std::sqrt(s2));
   }
   return t;

@@ -14,7 +14,7 @@ std::size_t count_surface(const ParticleStore& ps) {
 
 std::size_t mark_free_surface(ParticleStore& ps, Real rho0, Real threshold) {
   for_each_particle(ps.size(), [&](std::size_t i) {
-    ps.surface[i] = (ps.kind[i] == ParticleKind::fluid && ps.rho[i] < threshold * ps.n[i] * rho0)
+    ps.surface[i] = (ps.kind[i] == ParticleKind::fluid && ps.rho[i] < threshold * ps.n_ref[i] * rho0)
                         ? 1
                         : 0;
   });
@@ -25,7 +25,7 @@ std::size_t mark_free_surface_porous(const Kernel& kernel, const PairContext& ct
                                      ParticleStore& ps, Real rho0, Real threshold) {
   visit_kernel(kernel, [&](const auto& k) {
     for_each_particle(ps.size(), [&](std::size_t i) {
-      if (ps.kind[i] != ParticleKind::fluid || ps.rho[i] >= threshold * ps.n[i] * rho0) {
+      if (ps.kind[i] != ParticleKind::fluid || ps.rho[i] >= threshold * ps.n_ref[i] * rho0) {
         ps.surface[i] = 0;
         return;
       }

@@ -9,6 +9,8 @@ enum class KernelKind { cubic_spline, wendland_c2 };
 /// h over the local particle spacing dx n^-1/2 is the same in a porous zone as in clear water
 /// (docs/porous.md §11); a pair uses the mean of its two factors.
 enum class HScalingKind { none, porosity };
+/// numerics.porosity_reference: the reference porosity of the summation density (docs/porous.md §12).
+enum class PorosityReferenceKind { point, kernel };
 /// Level of the hydrostatic split (numerics.ppe.split_level): initial, the top of the water at
 /// t = 0 everywhere; local, the water's own level eta(x) at every step (solver/surface_level).
 enum class SplitLevelKind { initial, local };

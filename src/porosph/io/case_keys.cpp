@@ -60,6 +60,12 @@ std::vector<CaseKeyDoc> numerics_keys() {
        "the local spacing dx n^-1/2 is the same in a porous zone as in clear water; a pair takes "
        "the mean factor; docs/porous.md §11).",
        "none, porosity"},
+      {"numerics.porosity_reference", "choice", "-", "point",
+       "What the summation density rho* is compared with in porous zones (PPE density source, "
+       "free surface, sane band, packing, volume): point (n(x_i) rho0) or kernel (the kernel "
+       "average of n, which is what rho* of particles at number density n / dx^2 sums to across "
+       "an interface layer narrower than the kernel; docs/porous.md §12).",
+       "point, kernel"},
       {"numerics.cfl", "real", "-", "0.2", "Courant number C in dt <= C h / u_max.", "(0, 1]"},
       {"numerics.dt_max", "real", "s", "0.001", "Upper bound of the time step.", "> 0"},
       {"numerics.dt_min", "real", "s", "1e-09",

@@ -339,6 +339,9 @@ constexpr Choices<KernelKind, 2> kernel_choices() {
 constexpr Choices<HScalingKind, 2> h_scaling_choices() {
   return {{{"none", HScalingKind::none}, {"porosity", HScalingKind::porosity}}};
 }
+constexpr Choices<PorosityReferenceKind, 2> porosity_reference_choices() {
+  return {{{"point", PorosityReferenceKind::point}, {"kernel", PorosityReferenceKind::kernel}}};
+}
 constexpr Choices<TurbulenceKind, 2> turbulence_choices() {
   return {{{"laminar", TurbulenceKind::laminar}, {"smagorinsky", TurbulenceKind::smagorinsky}}};
 }
@@ -558,6 +561,8 @@ NumericsSpec read_numerics(const MapReader& m) {
   n.h_over_dx = m.get("h_over_dx", n.h_over_dx);
   n.kernel = read_choice(m, "kernel", kernel_choices(), n.kernel);
   n.h_scaling = read_choice(m, "h_scaling", h_scaling_choices(), n.h_scaling);
+  n.porosity_reference = read_choice(m, "porosity_reference", porosity_reference_choices(),
+                                     n.porosity_reference);
   n.cfl = m.get("cfl", n.cfl);
   n.dt_max = m.get("dt_max", n.dt_max);
   n.dt_min = m.get("dt_min", n.dt_min);
@@ -1129,7 +1134,7 @@ std::string head_yaml(const CaseSpec& s) {
 
 std::string numerics_yaml(const NumericsSpec& n) {
   return fmt::format(
-      "numerics:\n  dx: {}\n  h_over_dx: {}\n  kernel: {}\n  h_scaling: {}\n  cfl: {}\n  dt_max: {}\n"
+      "numerics:\n  dx: {}\n  h_over_dx: {}\n  kernel: {}\n  h_scaling: {}\n{}  cfl: {}\n  dt_max: {}\n"
       "  dt_min: {}\n  free_surface_threshold: {}\n  wall_layers: {}\n  pressure_gradient: {}\n"
       "  ppe:\n    operator: {}\n    source: {}\n    mixed_weight: {}\n    solver: {}\n    reference: {}\n    hydrostatic_split: {}\n    split_level: {}\n{}    tolerance: {}\n"
       "    max_iterations: {}\n"
@@ -1137,7 +1142,14 @@ std::string numerics_yaml(const NumericsSpec& n) {
       "  damping:\n    duration: {}\n    timescale: {}\n"
       "  packing:\n    enabled: {}\n    tolerance: {}\n    max_iterations: {}\n",
       num(n.dx), num(n.h_over_dx), name_of(kernel_choices(), n.kernel),
-      name_of(h_scaling_choices(), n.h_scaling), num(n.cfl), num(n.dt_max),
+      name_of(h_scaling_choices(), n.h_scaling),
+      // Written only when not the default, so that earlier checkpoints still resume (their
+      // fingerprint is this text).
+      n.porosity_reference == PorosityReferenceKind::point
+          ? std::string()
+          : fmt::format("  porosity_reference: {}\n",
+                        name_of(porosity_reference_choices(), n.porosity_reference)),
+      num(n.cfl), num(n.dt_max),
       num(n.dt_min), num(n.free_surface_threshold), n.wall_layers,
       name_of(gradient_choices(), n.pressure_gradient), name_of(operator_choices(), n.ppe.op),
       name_of(source_choices(), n.ppe.source),

@@ -150,6 +150,7 @@ struct NumericsSpec {
   Real h_over_dx = 1.3;             ///< smoothing length h / dx
   KernelKind kernel = KernelKind::cubic_spline;
   HScalingKind h_scaling = HScalingKind::none;  ///< numerics.h_scaling
+  PorosityReferenceKind porosity_reference = PorosityReferenceKind::point;  ///< numerics.porosity_reference
   Real cfl = 0.2;                   ///< C in dt <= C h / u_max
   Real dt_max = 1.0e-3;             ///< upper bound of dt [s]
   Real dt_min = 1.0e-9;             ///< a step below this stops the run as unstable [s]

@@ -215,6 +215,8 @@ Checkpoint decode_checkpoint(std::string_view bytes, const std::string& source) 
     rd.fail(fmt::format("bad run state (time {}, steps {}, snapshots {})", c.time, c.steps,
                         c.snapshot_count));
   check_particles(c.particles, rd);
+  // Not stored: the owner recomputes it from the positions (Simulation::restore).
+  c.particles.n_ref = c.particles.n;
   return c;
 }
 

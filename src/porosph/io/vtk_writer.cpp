@@ -102,6 +102,10 @@ std::string point_data(AppendedBuilder& ab, const ParticleStore& ps,
   x += ab.add("pressure", 1, gather<double>(ps.p, sel));
   x += ab.add("density", 1, gather<double>(ps.rho, sel));
   x += ab.add("porosity", 1, gather<double>(ps.n, sel));
+  // numerics.porosity_reference kernel: what rho* is compared with (docs/porous.md §12); only
+  // written where it differs from the porosity somewhere.
+  if (ps.n_ref.size() == ps.n.size() && ps.n_ref != ps.n)
+    x += ab.add("reference_porosity", 1, gather<double>(ps.n_ref, sel));
   x += ab.add("zone", 1, gather<std::int32_t>(ps.zone, sel));
   x += ab.add("surface", 1, gather<std::uint8_t>(ps.surface, sel));
   x += ab.add("superficial_velocity", 3,

@@ -18,6 +18,7 @@ void ParticleStore::push_back(const VecD& pos, const VecD& vel, Real mass, Parti
   normal.push_back(VecD{});
   grad_p.push_back(VecD{});
   rho.push_back(0.0);
+  n_ref.push_back(porosity);
   r0.push_back(pos);
   u0.push_back(vel);
   u_wall.push_back(VecD{});
@@ -52,6 +53,7 @@ void ParticleStore::permute(const std::vector<std::size_t>& order) {
     apply_order(p, order, t);
     apply_order(n, order, t);
     apply_order(rho, order, t);
+    apply_order(n_ref, order, t);
     apply_order(div_u, order, t);
   }
   {

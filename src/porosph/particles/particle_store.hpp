@@ -33,6 +33,7 @@ struct ParticleStore {
 
   // --- per-step work fields (recomputed every step) ----------------------------------------
   std::vector<Real> rho;            ///< summation density at the predicted positions [kg/m^3]
+  std::vector<Real> n_ref;          ///< reference porosity of rho* (PorositySample::n_ref) [-]
   std::vector<VecD> r0;             ///< position at the start of the step [m]
   std::vector<VecD> u0;             ///< velocity at the start of the step [m/s]
   std::vector<VecD> u_wall;         ///< wall velocity extrapolated for no-slip (Adami 2012) [m/s]

@@ -28,10 +28,12 @@ bool in_layer(const PackingParams& p, const Vec2& x) {
 void update_porosity(const PackingParams& p, ParticleStore& ps, std::size_t i) {
   const PorositySample s = porosity_at(p.zones, ps.r[i], p.field);
   ps.n[i] = s.n;
+  ps.n_ref[i] = s.n_ref;
   ps.zone[i] = s.zone;
 }
 
-/// grad n(x) by central differences (n is piecewise linear in the signed distance).
+/// grad n_ref(x) by central differences (n is piecewise linear in the signed distance; the
+/// kernel reference bilinear on its table).
 VecD porosity_gradient(const PackingParams& p, const Vec2& x) {
   const Real eps = 1e-3 * p.dx;
   VecD g{};
@@ -39,7 +41,8 @@ VecD porosity_gradient(const PackingParams& p, const Vec2& x) {
     Vec2 a = x, b = x;
     a[k] += eps;
     b[k] -= eps;
-    g[k] = (porosity_at(p.zones, a, p.field).n - porosity_at(p.zones, b, p.field).n) / (2 * eps);
+    g[k] = (porosity_at(p.zones, a, p.field).n_ref - porosity_at(p.zones, b, p.field).n_ref) /
+           (2 * eps);
   }
   return g;
 }
@@ -143,7 +146,7 @@ void evaluate(const K& k, const PairContext& ctx, const ParticleStore& ps, const
   const Core core{kCoreFraction * p.dx};
   for_each_particle(s.measured.size(), [&](std::size_t q) {
     const std::size_t i = s.measured[q];
-    s.e[i] = density_summation(k, ctx, ps.m, i) / (ps.n[i] * p.rho0) - 1.0 - s.e0[i];
+    s.e[i] = density_summation(k, ctx, ps.m, i) / (ps.n_ref[i] * p.rho0) - 1.0 - s.e0[i];
   });
   std::vector<Real> pair_energy(s.band.size(), 0.0);
   for_each_particle(s.band.size(), [&](std::size_t b) {
@@ -231,10 +234,10 @@ std::vector<VecD> descent_direction(const K& k, const PairContext& ctx, const Pa
     VecD g{};
     for_each_neighbor(ctx, i, [&](std::size_t j, const VecD& r_ij, Real r, Real s_ij) {
       const Real w_j = s.in_q[j] ? dpsi(s.e[j], p.tolerance) : 0.0;
-      const Real w = w_i * ps.m[j] / (ps.n[i] * p.rho0) + w_j * ps.m[i] / (ps.n[j] * p.rho0);
+      const Real w = w_i * ps.m[j] / (ps.n_ref[i] * p.rho0) + w_j * ps.m[i] / (ps.n_ref[j] * p.rho0);
       g += (w * k.F(r, s_ij) + core.dphi_r(r)) * r_ij;
     });
-    g -= (w_i * (1.0 + e_i) / ps.n[i]) * porosity_gradient(p, ps.r[i]);
+    g -= (w_i * (1.0 + e_i) / ps.n_ref[i]) * porosity_gradient(p, ps.r[i]);
     d[b] = -g;
   });
   return d;
@@ -253,7 +256,7 @@ std::vector<Real> interface_density_error(const Kernel& kernel, ParticleStore& p
   visit_kernel(kernel, [&](const auto& k) {
     for_each_particle(ps.size(), [&](std::size_t i) {
       if (ps.kind[i] == ParticleKind::fluid)
-        e[i] = density_summation(k, ctx, ps.m, i) / (ps.n[i] * p.rho0) - 1.0;
+        e[i] = density_summation(k, ctx, ps.m, i) / (ps.n_ref[i] * p.rho0) - 1.0;
     });
   });
   return e;

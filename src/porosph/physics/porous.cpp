@@ -1,5 +1,7 @@
 #include "porosph/physics/porous.hpp"
 
+#include "porosph/physics/porosity_reference.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -91,6 +93,7 @@ PorositySample porosity_at(const std::vector<PorousZone>& zones, const Vec2& x,
       s.n = 1.0 + (zones[z].porosity - 1.0) * t;
     }
   }
+  s.n_ref = fp.kernel_reference ? fp.kernel_reference->at(x, s.n) : s.n;
   return s;
 }
 

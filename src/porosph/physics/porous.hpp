@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "porosph/core/types.hpp"
@@ -30,17 +31,25 @@ struct PorousZone {
 /// What the porosity field needs besides the zones: the interface half-width and the periodic
 /// axes (a zone edge lying on a periodic boundary of the domain is no interface: the zone
 /// continues in the next period).
+class KernelPorosity;
+
 struct PorosityFieldParams {
   Real half_width = 0.0;                      ///< half the interface layer, dx [m]
   Vec2 lo{};                                  ///< domain bounds [m]
   Vec2 hi{};
   std::array<bool, 2> periodic{false, false};
+  /// numerics.porosity_reference kernel: the tables of n_ref (physics/porosity_reference.hpp);
+  /// null: n_ref = n.
+  std::shared_ptr<const KernelPorosity> kernel_reference;
 };
 
 /// Porosity and zone at a point.
 struct PorositySample {
   Real n = 1.0;            ///< porosity [-], 1 in clear water
   std::int32_t zone = -1;  ///< zone index where n < 1, else -1
+  /// The reference porosity of the summation density, rho* -> n_ref rho0: n, or with
+  /// numerics.porosity_reference kernel the kernel average of n (docs/porous.md §12).
+  Real n_ref = 1.0;
 };
 
 /// Signed distance from x to the outline of a zone [m]: negative inside, positive outside.

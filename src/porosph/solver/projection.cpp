@@ -57,7 +57,7 @@ Real divergence_at(const K& k, const PairContext& ctx, const ParticleStore& ps, 
 Real ppe_density_source(const ParticleStore& ps, std::size_t i, Real dt, Real rho0,
                         PpeSourceKind kind, Real weight) {
   if (ps.kind[i] == ParticleKind::wall || kind == PpeSourceKind::divergence) return 0.0;
-  const Real rho_ref = ps.n[i] * rho0;
+  const Real rho_ref = ps.n_ref[i] * rho0;
   const Real b_density = (rho_ref - ps.rho[i]) / (rho_ref * dt * dt);
   return kind == PpeSourceKind::density ? b_density : weight * b_density;
 }
@@ -277,6 +277,7 @@ void ProjectionSolver::update_porosity(ParticleStore& ps) const {
     if (ps.kind[i] != ParticleKind::fluid) return;
     const PorositySample s = porosity_at(p_.porous_zones, ps.r[i], p_.porosity_field);
     ps.n[i] = s.n;
+    ps.n_ref[i] = s.n_ref;
     ps.zone[i] = s.zone;
   });
 }
@@ -433,7 +434,7 @@ void ProjectionSolver::consistent_projection(ParticleStore& ps, Real dt, StepSta
     source_.assign(ps.size(), 0.0);
     for_each_particle(ps.size(), [&](std::size_t i) {
       if (ps.kind[i] != ParticleKind::fluid || ps.surface[i]) return;
-      const Real rho_ref = ps.n[i] * p_.rho0;
+      const Real rho_ref = ps.n_ref[i] * p_.rho0;
       // In the V-weighted form (D = G^T V ~ -V div) the density term enters as
       // V_i (rho* - n rho0) / (n rho0 dt^2).
       source_[i] = w_density * ps.m[i] / ps.rho[i] * (ps.rho[i] - rho_ref) / (rho_ref * dt * dt);
@@ -519,7 +520,7 @@ void ProjectionSolver::diagnostics(ParticleStore& ps, StepStats& st) {
       throw InstabilityError(fmt::format(
           "particle id {} left the domain at ({:.6g}, {:.6g}) with speed {:.4g} m/s", ps.id[i],
           ps.r[i][0], ps.r[i][1], norm(ps.u[i])));
-    const Real rho_ref = ps.n[i] * p_.rho0;
+    const Real rho_ref = ps.n_ref[i] * p_.rho0;
     if (ps.rho[i] > kDensityBandHigh * rho_ref ||
         (!ps.surface[i] && ps.rho[i] < kDensityBandLow * rho_ref))
       throw InstabilityError(fmt::format(

@@ -30,7 +30,7 @@ void SurfaceLevel::update(const ParticleStore& ps, const Periodicity& per, Real 
   std::vector<Real> eta(nb, none);
   for (std::size_t i = 0; i < ps.size(); ++i) {
     if (ps.kind[i] != ParticleKind::fluid) continue;
-    if (ps.rho[i] > 0 && ps.rho[i] < kSprayDensity * ps.n[i] * rho0) continue;
+    if (ps.rho[i] > 0 && ps.rho[i] < kSprayDensity * ps.n_ref[i] * rho0) continue;
     Real x = ps.r[i][0] - x0_;
     if (periodic_) x -= length * std::floor(x / length);
     const auto k = std::min(nb - 1, static_cast<std::size_t>(std::max(0.0, x / width_)));

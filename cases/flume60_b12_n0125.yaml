@@ -31,9 +31,12 @@
 #    it the water expanded by 8 % in 30 s; docs/flumes.md "The water expands", 2026-12-14).
 #  - the porous zone reaches 3 wall layers into the bed (no porous/clear interface at the bed).
 #  - dt_max 0.02 s (the CFL limit 0.2 h / 1.3 m/s is 0.02 s at dx = 0.1 m).
-#  - h_over_dx 2.5 (the largest allowed): at n = 0.125 the block's lattice spacing is
-#    dx / sqrt(n) = 2.83 dx; the support 5 dx keeps ~1.8 spacings of neighbours inside the
-#    block. Still marginal: see docs/flumes.md "Limits".
+#  - the block's lattice spacing is dx / sqrt(n); h_scaling: porosity gives its particles
+#    h = 1.3 dx / sqrt(n), the same h / spacing as in clear water (docs/porous.md §11), and
+#    porosity_reference: kernel compares rho* with the kernel average of n, what particles at
+#    n / dx^2 sum to across the 2 dx interface layer (just inside the face 1.44 n rho0 at
+#    n = 0.25; against n(x) rho0 the run stopped on the sane band at step 2; docs/porous.md §12,
+#    2026-12-14). Before both, h_over_dx 2.0-2.5 everywhere took ~5000 PPE iterations a step.
 name: flume60_b12_n0125
 domain: {min: [0, -0.3], max: [60.0, 3.6], periodic: [true, false]}
 physics:
@@ -44,7 +47,9 @@ physics:
   turbulence: {model: smagorinsky, cs: 0.12}
 numerics:
   dx: 0.1
-  h_over_dx: 2.5
+  h_over_dx: 1.3
+  h_scaling: porosity
+  porosity_reference: kernel
   cfl: 0.2
   dt_max: 0.02
   pressure_gradient: symmetric

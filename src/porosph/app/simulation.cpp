@@ -215,9 +215,11 @@ void pack_interfaces(const CaseSpec& spec, ParticleStore& ps, const std::vector<
     ps.u[i] = initial_velocity(spec.fluid[static_cast<std::size_t>(region[i])].initial_velocity,
                                ps.r[i]);
   }
-  log_info("interface packing: {} particles in the band, max |rho*/(n rho0) - 1| {:.4f} -> {:.4f} "
+  log_info("interface packing: {} particles in the band, max |rho*/({} rho0) - 1| {:.4f} -> {:.4f} "
            "(rms {:.4f} -> {:.4f}) in {} iterations, largest move {:.3f} dx{}",
-           rep.band, rep.error_before, rep.error_after, rep.rms_before, rep.rms_after,
+           rep.band,
+           spec.numerics.porosity_reference == PorosityReferenceKind::kernel ? "n_ref" : "n",
+           rep.error_before, rep.error_after, rep.rms_before, rep.rms_after,
            rep.iterations, rep.max_displacement / spec.numerics.dx,
            rep.converged ? ""
                          : fmt::format("; warning: not within numerics.packing.tolerance {}",

@@ -522,12 +522,17 @@ void ProjectionSolver::diagnostics(ParticleStore& ps, StepStats& st) {
           ps.r[i][0], ps.r[i][1], norm(ps.u[i])));
     const Real rho_ref = ps.n_ref[i] * p_.rho0;
     if (ps.rho[i] > kDensityBandHigh * rho_ref ||
-        (!ps.surface[i] && ps.rho[i] < kDensityBandLow * rho_ref))
+        (!ps.surface[i] && ps.rho[i] < kDensityBandLow * rho_ref)) {
+      // With numerics.porosity_reference kernel the band is about n_ref, not n.
+      const bool kernel = ps.n_ref[i] != ps.n[i];
+      const char* unit = kernel ? "n_ref rho0" : "n rho0";
       throw InstabilityError(fmt::format(
           "density out of the sane band: particle id {} at ({:.6g}, {:.6g}) has rho* = {:.6g} "
-          "kg/m^3 = {:.3f} n rho0 (band [{}, {}] n rho0{})",
-          ps.id[i], ps.r[i][0], ps.r[i][1], ps.rho[i], ps.rho[i] / rho_ref, kDensityBandLow,
-          kDensityBandHigh, ps.surface[i] ? "" : ", not on the free surface"));
+          "kg/m^3 = {:.3f} {} (band [{}, {}] {}{}{})",
+          ps.id[i], ps.r[i][0], ps.r[i][1], ps.rho[i], ps.rho[i] / rho_ref, unit, kDensityBandLow,
+          kDensityBandHigh, unit, ps.surface[i] ? "" : ", not on the free surface",
+          kernel ? fmt::format("; n {:.4g}, n_ref {:.4g}", ps.n[i], ps.n_ref[i]) : ""));
+    }
   }
 }
 

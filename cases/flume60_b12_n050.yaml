@@ -24,6 +24,9 @@
 #    seiche between the block and the zone (period 8.9 s) moved the inflow's 1 s means by 6 %
 #    of U0; with 0.2 s and the drive on the channel's momentum they stayed within 1.73 %
 #    (docs/flumes.md "The seiche", 2026-12-14).
+#  - spin_up 25 s (the inflow statistics of summary.json start there): the start-up's last swing
+#    ends at ~22 s. From t = 0 the 1 s means were 3.8 % off at 20-21 s and within 1.94 % from
+#    22 s to 80 s (flume60_b12_n050, 2026-12-14).
 #  - turbulence: Smagorinsky SPS, Cs = 0.12 (METHOD.md §5): Re = U0 D / nu = 2.4e6.
 #  - scheme: as the verification flume (cases/chan2007_n0349.yaml, docs/flumes.md "Scheme"):
 #    the consistent projection with shifting, PPE by AMG-PCG to 1e-3, the hydrostatic split on
@@ -60,7 +63,7 @@ porous:
 flow:
   damping_zone:
     {x_min: 52.0, x_max: 60.0, velocity: 1.0, profile: log_law, depth: 2.4, roughness: 0.01,
-     tau: 0.2, spin_up: 20, drive_time: 2.0, drive_proportional: channel}
+     tau: 0.2, spin_up: 25, drive_time: 2.0, drive_proportional: channel}
 output:
   directory: output/flume60_b12_n050
   interval: 1.0

@@ -59,6 +59,13 @@ PorousZone zone_parameters(const PorousZoneSpec& z) {
 
 namespace {
 
+/// The case's smoothing kernel at h = h_over_dx dx.
+Kernel kernel_of(const CaseSpec& spec) {
+  const Real h = spec.numerics.h_over_dx * spec.numerics.dx;
+  return spec.numerics.kernel == KernelKind::wendland_c2 ? Kernel{WendlandC2(h)}
+                                                         : Kernel{CubicSpline(h)};
+}
+
 PorosityFieldParams porosity_field_of(const CaseSpec& spec) {
   // The interface layer is two particle spacings wide, centred on the zone boundary (METHOD.md
   // §2, Wu et al. 2020 §3.3.2).
@@ -67,9 +74,8 @@ PorosityFieldParams porosity_field_of(const CaseSpec& spec) {
   if (spec.numerics.porosity_reference == PorosityReferenceKind::kernel && !spec.porous.empty()) {
     std::vector<PorousZone> zones;
     for (const auto& z : spec.porous) zones.push_back(zone_parameters(z));
-    const Real h = spec.numerics.h_over_dx * spec.numerics.dx;
-    const Kernel kernel = spec.numerics.kernel == KernelKind::wendland_c2 ? Kernel{WendlandC2(h)}
-                                                                           : Kernel{CubicSpline(h)};
+    const Kernel kernel = kernel_of(spec);
+    const Real h = kernel_h(kernel);
     const bool scaled = spec.numerics.h_scaling == HScalingKind::porosity;
     // The particles, the packing and the solver each ask for the field: the tables are built
     // once per set of inputs (seconds at the lowest porosities).
@@ -204,9 +210,7 @@ void pack_interfaces(const CaseSpec& spec, ParticleStore& ps, const std::vector<
   if (pp.h_scaling)
     for (const PorousZone& z : pp.zones)
       pp.max_h_scale = std::max(pp.max_h_scale, 1.0 / std::sqrt(z.porosity));
-  const Real h = spec.numerics.h_over_dx * spec.numerics.dx;
-  const Kernel kernel = spec.numerics.kernel == KernelKind::wendland_c2 ? Kernel{WendlandC2(h)}
-                                                                         : Kernel{CubicSpline(h)};
+  const Kernel kernel = kernel_of(spec);
   const std::vector<VecD> r_before = ps.r;
   const PackingReport rep = pack_interface_particles(kernel, ps, pp);
   if (rep.band == 0) return;

@@ -32,7 +32,9 @@
 #    the consistent projection with shifting, PPE by AMG-PCG to 1e-3, the hydrostatic split on
 #    the local level with its surface layer and a tenth of the density-invariant source (without
 #    it the water expanded by 8 % in 30 s; docs/flumes.md "The water expands", 2026-12-14).
-#  - the porous zone reaches 3 wall layers into the bed (no porous/clear interface at the bed).
+#  - the porous zone reaches the 5 wall layers of the bed (no porous/clear interface at the bed).
+#    5 layers, not the default 3: the bed must hold the kernel support of the block's
+#    particles, 2 h - dx / 2 = 0.47 m with the scaled h below (porosph check refuses fewer).
 #  - dt_max 0.02 s (the CFL limit 0.2 h / 1.3 m/s is 0.02 s at dx = 0.1 m).
 #  - the block's lattice spacing is dx / sqrt(n); h_scaling: porosity gives its particles
 #    h = 1.3 dx / sqrt(n), the same h / spacing as in clear water (docs/porous.md §11), and
@@ -41,7 +43,7 @@
 #    n = 0.25; against n(x) rho0 the run stopped on the sane band at step 2; docs/porous.md §12,
 #    2026-12-14). Before both, h_over_dx 2.0-2.5 everywhere took ~5000 PPE iterations a step.
 name: flume60_b12_n025
-domain: {min: [0, -0.3], max: [60.0, 3.6], periodic: [true, false]}
+domain: {min: [0, -0.5], max: [60.0, 3.6], periodic: [true, false]}
 physics:
   gravity: [0, -9.81]
   slope: 0
@@ -51,6 +53,7 @@ physics:
 numerics:
   dx: 0.1
   h_over_dx: 1.3
+  wall_layers: 5
   h_scaling: porosity
   porosity_reference: kernel
   cfl: 0.2
@@ -65,7 +68,7 @@ fluid:
 walls:
   - tank: {min: [0, 0], max: [60.0, 3.6], sides: [bottom]}
 porous:
-  - box: {min: [30.0, -0.3], max: [31.2, 1.2]}
+  - box: {min: [30.0, -0.5], max: [31.2, 1.2]}
     porosity: 0.25
     d50: 0.15
 flow:

@@ -541,6 +541,26 @@ const BadCase kBadCases[] = {
      "walls[0]", "lies outside the domain", 6},
     {"tank_walls_outside_domain", MIN_CASE "walls:\n  - tank: {min: [0, 0], max: [1, 1]}\n",
      "walls[0]", "the left tank wall (0.03 m thick", 6},
+    // 2 h - dx/2 = 3.5 dx reaches past 3 layers (0.03 m)
+    {"tank_wall_thinner_than_the_support",
+     "numerics: {dx: 0.01, h_over_dx: 2.0}\n"
+     "domain: {min: [-0.1, -0.1], max: [1.1, 1.1]}\n" MIN_FLUID MIN_TIME
+     "walls:\n  - tank: {min: [0, 0], max: [1, 1], sides: [bottom]}\n",
+     "walls[0]",
+     "the bottom tank wall is 0.03 m thick (3 layers), but the kernel support of the fluid "
+     "beside it reaches 0.035 m into it; set numerics.wall_layers to at least 4",
+     6},
+    // h = 1.3 dx / sqrt(0.25) in the zone on the bed: 2 h - dx/2 = 4.7 dx
+    {"tank_wall_thinner_than_the_scaled_support",
+     "numerics: {dx: 0.01, h_scaling: porosity}\n"
+     "domain: {min: [-0.1, -0.1], max: [1.1, 1.1]}\n" MIN_FLUID MIN_TIME
+     "walls:\n  - tank: {min: [0, 0], max: [1, 1], sides: [left, bottom]}\n"
+     "porous:\n  - {box: {min: [0.4, -0.03], max: [0.6, 0.2]}, porosity: 0.25, d50: 0.01}\n",
+     "walls[0]",
+     "the bottom tank wall is 0.03 m thick (3 layers), but the kernel support of the fluid "
+     "beside it (h = 1.3 dx / sqrt(n) in porous[0], n = 0.25, with numerics.h_scaling: "
+     "porosity) reaches 0.047 m into it; set numerics.wall_layers to at least 5",
+     6},
     {"porosity_high",
      MIN_CASE "porous:\n  - box: {min: [0, 0], max: [0.5, 0.5]}\n"
               "    d50: 0.01\n    porosity: 0.4\n  - box: {min: [0.5, 0], max: [1, 0.5]}\n"
@@ -621,6 +641,26 @@ TEST(CaseLoader, OverlappingZonesWithEqualParametersAreAllowed) {
       "  - {box: {min: [0.5, 0], max: [1, 0.4]}, porosity: 0.3, d50: 0.01}\n",
       "x.yaml");
   EXPECT_EQ(s.porous.size(), 3u);  // the third only touches the first along an edge
+}
+
+TEST(CaseLoader, TankWallThickEnoughForTheScaledSupportIsAccepted) {
+  // h = 1.3 dx / sqrt(0.25): 2 h - dx / 2 = 4.7 dx, so 5 layers hold it; the zone is 0.4 m from
+  // the left wall, beyond its support, and the left wall needs only the clear-water 2.1 dx
+  const std::string rest =
+      "domain: {min: [-0.1, -0.1], max: [1.1, 1.1]}\n" MIN_FLUID MIN_TIME
+      "walls:\n  - tank: {min: [0, 0], max: [1, 1], sides: [left, bottom]}\n"
+      "porous:\n  - {box: {min: [0.4, -0.05], max: [0.6, 0.2]}, porosity: 0.25, d50: 0.01}\n";
+  const CaseSpec s = load_case_from_string(
+      "numerics: {dx: 0.01, h_scaling: porosity, wall_layers: 5}\n" + rest, "x.yaml");
+  EXPECT_EQ(s.numerics.wall_layers, 5);
+  // without h_scaling the zone's particles keep h = 1.3 dx, and 3 layers hold them
+  const CaseSpec plain = load_case_from_string("numerics: {dx: 0.01}\n" + rest, "x.yaml");
+  EXPECT_EQ(plain.numerics.wall_layers, 3);
+  // one layer fewer than needed with the scaling is refused
+  EXPECT_NE(test::case_error_of("numerics: {dx: 0.01, h_scaling: porosity, wall_layers: 4}\n" +
+                                rest)
+                .find("at least 5"),
+            std::string::npos);
 }
 
 // ------------------------------------------------------------------------------------------

@@ -27,11 +27,12 @@ constexpr Real kDx = 0.02;
 std::string block_case(const std::string& packing) {
   return R"(
 name: packing_block
-domain: {min: [0, -0.06], max: [1.2, 0.9], periodic: [true, false]}
+domain: {min: [0, -0.08], max: [1.2, 0.9], periodic: [true, false]}
 physics: {gravity: [0, -9.81], density: 1000, viscosity: 1.0e-6}
 numerics:
   dx: 0.02
   h_over_dx: 2.0
+  wall_layers: 4
   dt_max: 0.002
 )" + packing +
          R"(
@@ -40,7 +41,7 @@ fluid:
 walls:
   - tank: {min: [0, 0], max: [1.2, 0.9], sides: [bottom]}
 porous:
-  - box: {min: [0.48, -0.06], max: [0.72, 0.24]}
+  - box: {min: [0.48, -0.08], max: [0.72, 0.24]}
     porosity: 0.25
     d50: 0.03
 time: {end: 0.01}

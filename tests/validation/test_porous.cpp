@@ -543,17 +543,19 @@ TEST(PorousStillWater, BlockOnBedStaysAtRestWithNoInteriorSurface) {
 // -1.1 / +1.2 / -2.5 / +0.6 / -4.0 kPa about the hydrostatic field after one step; 0.12 m/s after
 // four, falling). numerics.h_scaling: porosity gives the block's particles h = 1.3 dx / sqrt(n),
 // the same h / spacing as in clear water (docs/porous.md §11); with the corrected gradient the
-// water is then at rest. A 5 m periodic tank, 2.4 m of water on a bed of 3 wall layers,
+// water is then at rest. A 5 m periodic tank, 2.4 m of water on a bed of 5 wall layers (the
+// support of the block's h, 2 h - dx / 2 = 4.7 dx, case_loader's check),
 // dx = 0.1 m, the 1.2 m x 1.2 m block (d50 = 0.15 m) on the bed at x = 2 m.
 TEST(PorousStillWater, LowPorosityBlockStaysAtRestWithScaledSmoothingLength) {
   constexpr Real H = 2.4;
   const CaseSpec spec = test::case_from_yaml(R"(
 name: low_porosity_block
-domain: {min: [0, -0.3], max: [5.0, 3.6], periodic: [true, false]}
+domain: {min: [0, -0.5], max: [5.0, 3.6], periodic: [true, false]}
 physics: {gravity: [0, -9.81], density: 1000, viscosity: 1.0e-6}
 numerics:
   dx: 0.1
   h_scaling: porosity
+  wall_layers: 5
   cfl: 0.2
   dt_max: 0.01
   pressure_gradient: corrected
@@ -563,7 +565,7 @@ fluid:
 walls:
   - tank: {min: [0, 0], max: [5.0, 3.6], sides: [bottom]}
 porous:
-  - box: {min: [2.0, -0.3], max: [3.2, 1.2]}
+  - box: {min: [2.0, -0.5], max: [3.2, 1.2]}
     porosity: 0.25
     d50: 0.15
 time: {end: 1}
@@ -607,11 +609,12 @@ time: {end: 1}
 std::string low_porosity_channel(const std::string& reference) {
   return fmt::format(R"(
 name: low_porosity_channel
-domain: {{min: [0, -0.15], max: [12.0, 1.0], periodic: [true, false]}}
+domain: {{min: [0, -0.25], max: [12.0, 1.0], periodic: [true, false]}}
 physics: {{gravity: [0, -9.81], density: 1000, viscosity: 1.0e-6}}
 numerics:
   dx: 0.05
   h_scaling: porosity
+  wall_layers: 5
   porosity_reference: {}
   cfl: 0.2
   dt_max: 0.02
@@ -625,7 +628,7 @@ fluid:
 walls:
   - tank: {{min: [0, 0], max: [12.0, 1.0], sides: [bottom]}}
 porous:
-  - box: {{min: [6.0, -0.15], max: [6.3, 0.3]}}
+  - box: {{min: [6.0, -0.25], max: [6.3, 0.3]}}
     porosity: 0.25
     d50: 0.0375
 flow:
@@ -672,14 +675,16 @@ TEST(PorousCurrent, LowPorosityBlockKeepsItsDensityWithTheKernelReference) {
              "fastest {:.3f} m/s\n",
              steps, sim.time(), lo, hi, 100 * worst_volume, in_block, block_speed);
   EXPECT_GE(sim.time(), kEnd - 1e-12);
-  // The extremes over ~100 particles and every step (measured 0.905 and 1.116): the PPE holds
+  // The extremes over ~100 particles and every step (measured 0.902 and 1.116): the PPE holds
   // the divergence and corrects a tenth of the density error a step (mixed_weight 0.1), so
   // a few per cent per particle remain; with the point reference the same particles reach 1.5.
   EXPECT_GT(lo, 0.85);
   EXPECT_LT(hi, 1.15);
   // Against sum m / rho0 (measured 0.61 %, most of it the first step's).
   EXPECT_LT(worst_volume, 0.01);
-  ASSERT_GT(in_block, 10u);
+  // The block still holds its water: 0.3 m x 0.3 m at the number density n / dx^2 is 9
+  // particles (measured 10 at t = 2 s).
+  ASSERT_GE(in_block, 9u);
   // The pore water moves (the block is no wall) and slower than the current over it.
   EXPECT_GT(block_speed, 0.05);
   EXPECT_LT(block_speed, 1.0);

@@ -918,6 +918,61 @@ void check_tank_in_domain(const Ctx& ctx, const CaseSpec& s, const WallRegionSpe
   }
 }
 
+/// A tank wall must hold the whole kernel support of the fluid beside it (Adami et al. 2012):
+/// a fluid particle half a spacing from the wall reaches 2 h - dx / 2 into it. Where a porous
+/// zone with numerics.h_scaling: porosity lies beside the wall, its particles' h is
+/// h_over_dx dx / sqrt(n) (docs/porous.md §11), and the wall must be that much thicker.
+void check_tank_support(const Ctx& ctx, const CaseSpec& s, const WallRegionSpec& w) {
+  const auto& b = std::get<BoxShape>(w.shape);
+  const Real dx = s.numerics.dx;
+  const Real h = s.numerics.h_over_dx * dx;
+  const Real t = s.numerics.wall_layers * dx;
+  struct Side {
+    const char* name;
+    bool on;
+    int axis;   // the wall's normal axis
+    Real face;  // the wall's inner face on that axis
+  };
+  const std::array<Side, 4> sides{{{"left", w.left, 0, b.lo[0]},
+                                   {"right", w.right, 0, b.hi[0]},
+                                   {"bottom", w.bottom, 1, b.lo[1]},
+                                   {"top", w.top, 1, b.hi[1]}}};
+  for (const Side& side : sides) {
+    if (!side.on) continue;
+    Real scale = 1.0;
+    std::string zone_text;
+    if (s.numerics.h_scaling == HScalingKind::porosity) {
+      for (std::size_t k = 0; k < s.porous.size(); ++k) {
+        const auto& z = s.porous[k];
+        const Real sz = 1.0 / std::sqrt(z.porosity);
+        if (sz <= scale) continue;
+        // the zone counts where it comes within its own support of the wall's face, along the
+        // wall's extent
+        const auto zb = bounds_of(vertices_of(z.shape));
+        const int a = side.axis;
+        const int o = 1 - a;
+        const Real reach = 2.0 * h * sz;
+        const bool near = zb[0][a] < side.face + reach && zb[1][a] > side.face - reach &&
+                          zb[0][o] < b.hi[o] && zb[1][o] > b.lo[o];
+        if (!near) continue;
+        scale = sz;
+        zone_text = fmt::format(" (h = {} dx / sqrt(n) in porous[{}], n = {}, with "
+                                "numerics.h_scaling: porosity)",
+                                s.numerics.h_over_dx, k, z.porosity);
+      }
+    }
+    const Real needed = 2.0 * h * scale - 0.5 * dx;
+    if (t >= needed - 1e-9 * dx) continue;
+    const int layers = static_cast<int>(std::ceil(needed / dx - 1e-9));
+    fail_at(ctx, w.where.line, w.where.path,
+            fmt::format("the {} tank wall is {:.4g} m thick ({} layers), but the kernel support of "
+                        "the fluid beside it{} reaches {:.4g} m into it; set "
+                        "numerics.wall_layers to at least {} (and the domain and any porous "
+                        "zone in the wall to match)",
+                        side.name, t, s.numerics.wall_layers, zone_text, needed, layers));
+  }
+}
+
 bool boxes_overlap(const Shape& a, const Shape& b) {
   const auto ba = bounds_of(vertices_of(a));
   const auto bb = bounds_of(vertices_of(b));
@@ -999,6 +1054,7 @@ void check_case(const Ctx& ctx, const CaseSpec& s) {
   for (const auto& w : s.walls) {
     if (w.kind == WallKind::tank) {
       check_tank_in_domain(ctx, s, w);
+      check_tank_support(ctx, s, w);
     } else {
       check_inside_domain(ctx, s.domain, w.shape, w.where);
     }

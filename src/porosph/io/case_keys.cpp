@@ -73,7 +73,9 @@ std::vector<CaseKeyDoc> numerics_keys() {
       {"numerics.free_surface_threshold", "real", "-", "0.9",
        "A particle is on the free surface where rho* < threshold * n * rho0.", "(0, 1)"},
       {"numerics.wall_layers", "integer", "-", "3",
-       "Layers of dummy wall particles in a tank wall.", "[1, 10]"},
+       "Layers of dummy wall particles in a tank wall; at least the kernel support of the "
+       "fluid beside it, 2 h - dx / 2 (h scaled in a porous zone with h_scaling: porosity).",
+       "[1, 10]"},
       {"numerics.pressure_gradient", "choice", "-", "symmetric",
        "Discrete pressure gradient in the momentum equation.", "symmetric, difference, corrected"},
       {"numerics.ppe", "map", "-", "-", "Pressure Poisson equation.", ""},

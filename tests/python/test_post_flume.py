@@ -33,7 +33,7 @@ sys.path.insert(0, str(REPO_ROOT / "tools"))
 
 import numpy as np  # noqa: E402
 
-from porosph_post import flume, grid as gridio  # noqa: E402
+from porosph_post import flume, grid as gridio, tables  # noqa: E402
 
 X0, X1, H = 1.0, 1.5, 0.5
 C, B, L = 0.5, 0.4, 1.0
@@ -433,6 +433,32 @@ class PostFlumeConvergence(unittest.TestCase):
                 e = eps[float(row["dx"])]
                 self.assertEqual(int(row["points"]), 89)
                 self.assertAlmostEqual(float(row["L2_U_rel"]), e, delta=1e-9)
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
+class CsvTables(unittest.TestCase):
+    def test_round_trip_of_reals_integers_text_and_nan(self):
+        # The writer both tools share: reals to the given significant digits (numpy's too), NaN
+        # as nan, integers and text as they are, one '\n' per row.
+        tmp = Path(tempfile.mkdtemp(prefix="post_tables_"))
+        try:
+            path = tmp / "t.csv"
+            x = 1.0 / 3.0
+            tables.write_csv(path, ["quantity", "value", "count"],
+                             [["a, b", x, 7], ["c", np.float64(-x), np.int64(3)], ["d", math.nan, 0]],
+                             digits=6)
+            raw = path.read_bytes()
+            self.assertNotIn(b"\r", raw)
+            with open(path, newline="") as f:
+                rows = list(csv.DictReader(f))
+            self.assertEqual([r["quantity"] for r in rows], ["a, b", "c", "d"])
+            self.assertEqual(rows[0]["value"], "0.333333")
+            self.assertAlmostEqual(float(rows[1]["value"]), -x, delta=1e-6)
+            self.assertTrue(math.isnan(float(rows[2]["value"])))
+            self.assertEqual([r["count"] for r in rows], ["7", "3", "0"])
+            tables.write_csv(path, ["v"], [[x]])  # default: 10 significant digits
+            self.assertEqual(path.read_text().splitlines()[1], f"{x:.10g}")
         finally:
             shutil.rmtree(tmp, ignore_errors=True)
 

@@ -19,7 +19,6 @@ X/H = (x - x0) / H, the paper's convention.
 """
 
 import argparse
-import csv
 import json
 import math
 import sys
@@ -31,6 +30,7 @@ import yaml
 
 from . import grid as gridio
 from . import window
+from .tables import write_csv
 
 #: Figures written by `postprocess` for a run with probe sections and output.grid.
 RUN_FIGURES = ("field_last.png", "field_mean.png", "vorticity_mean.png", "profiles_U.png",
@@ -676,14 +676,6 @@ def _placeholder(path, text):
 
 # --- tables -----------------------------------------------------------------------------------------
 
-def _write_csv(path, header, rows):
-    with open(path, "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(header)
-        for r in rows:
-            w.writerow([f"{v:.10g}" if isinstance(v, float) else v for v in r])
-
-
 def _fmt(v, unit="", digits=4):
     if isinstance(v, float) and not math.isfinite(v):
         return "n/a"
@@ -755,9 +747,9 @@ def postprocess(out_dir, dest=None, block_index=0, bridge_gap=BRIDGE_GAP_OVER_H)
         for k in range(len(s.y)):
             rows.append([s.name, s.x, (s.x - b.x0) / b.height, float(s.y[k]), float(s.u_mean[k]),
                          float(s.u_rms[k]), float(s.v_mean[k]), float(s.v_rms[k])])
-    _write_csv(dest / "sections.csv",
+    write_csv(dest / "sections.csv",
                ["section", "x", "X_over_H", "y", "U_mean", "U_rms", "V_mean", "V_rms"], rows)
-    _write_csv(dest / "back_vortex.csv", ["quantity", "value", "unit"], [
+    write_csv(dest / "back_vortex.csv", ["quantity", "value", "unit"], [
         ["near_bed_y", bv.near_bed_y, "m"], ["x_separation", bv.x_separation, "m"],
         ["x_reattachment", bv.x_reattachment, "m"], ["recirculation_length", bv.length, "m"],
         ["recirculation_length_over_H", bv.length / b.height, "-"],
@@ -767,22 +759,22 @@ def postprocess(out_dir, dest=None, block_index=0, bridge_gap=BRIDGE_GAP_OVER_H)
         ["height", bv.height, "m"], ["circulation", bv.circulation, "m^2/s"],
         ["psi_min", bv.psi_min, "m^2/s"], ["centre_x", bv.centre_x, "m"],
         ["centre_y", bv.centre_y, "m"]])
-    _write_csv(dest / "vortex_centres.csv", ["x", "y", "psi"], [list(c) for c in bv.centres])
-    _write_csv(dest / "internal_velocity.csv",
+    write_csv(dest / "vortex_centres.csv", ["x", "y", "psi"], [list(c) for c in bv.centres])
+    write_csv(dest / "internal_velocity.csv",
                ["source", "nodes", "U_min", "U_max", "V_min", "V_max", "speed_max",
                 "superficial_speed_max", "within_0_0.2"],
                [[src, iv.nodes, iv.u_min, iv.u_max, iv.v_min, iv.v_max, iv.speed_max,
                  iv.superficial_speed_max, int(iv.within_paper_range)]
                 for src, iv in (("mean", iv_mean), ("last_snapshot", iv_last))])
-    _write_csv(dest / "through_flow.csv", ["quantity", "x", "value", "unit"],
+    write_csv(dest / "through_flow.csv", ["quantity", "x", "value", "unit"],
                [["discharge", x, q, "m^2/s"] for x, q in tf.sections] +
                [["core_nU", math.nan, tf.core_nu, "m/s"], ["core_nV", math.nan, tf.core_nv, "m/s"],
                 ["core_speed_max", math.nan, tf.core_speed_max, "m/s"],
                 ["core_nodes", math.nan, tf.core_nodes, "-"], ["margin", math.nan, tf.margin, "m"]])
-    _write_csv(dest / "shear_layer.csv",
+    write_csv(dest / "shear_layer.csv",
                ["x", "U_max", "U_min", "dUdy_max", "y_of_dUdy_max", "delta_w", "U_rms", "V_rms"],
                [list(c) for c in sl.columns])
-    _write_csv(dest / "nearbed_U.csv", ["x", "U_mean"],
+    write_csv(dest / "nearbed_U.csv", ["x", "U_mean"],
                [[float(x), float(u)] for x, u in zip(xs, u_nb)])
 
     metrics = {
@@ -906,10 +898,10 @@ def convergence(out_dirs, dest, reference=None, block_index=0, bridge_gap=BRIDGE
             _, l2v, liv = profile_difference(s_ref.y, always_wet(s_ref, s_ref.v_mean), s.y,
                                              always_wet(s, s.v_mean), scale)
             rows.append([str(r.out_dir), r.dx, s_ref.name, s_ref.x, nu, l2u, liu, l2v, liv])
-    _write_csv(dest / "convergence.csv",
+    write_csv(dest / "convergence.csv",
                ["run", "dx", "section", "x", "points", "L2_U_rel", "Linf_U", "L2_V_rel", "Linf_V"], rows)
     bvs = [(r, back_vortex(r.mean, r.block, bridge_gap)) for r in runs]
-    _write_csv(dest / "convergence_back_vortex.csv",
+    write_csv(dest / "convergence_back_vortex.csv",
                ["run", "dx", "recirculation_length", "reattached_within_grid", "area", "circulation", "psi_min",
                 "centre_x", "centre_y"],
                [[str(r.out_dir), r.dx, bv.length, int(bv.reattached), bv.area, bv.circulation, bv.psi_min,

@@ -33,6 +33,7 @@ import numpy as np
 import yaml
 
 from . import grid as gridio
+from .tables import write_csv
 
 #: Slack on the window's ends, for sample times written with 10 significant digits [s].
 TIME_SLACK = 1e-9
@@ -132,13 +133,6 @@ def average_section(path, t0, t1):
     return rows, samples
 
 
-def _write_table(path, header, rows):
-    with open(path, "w") as f:
-        f.write(",".join(header) + "\n")
-        for r in rows:
-            f.write(",".join("nan" if not math.isfinite(float(q)) else f"{float(q):.12g}" for q in r) + "\n")
-
-
 def rewindow(out_dir, t0, t1, dest):
     """Write into dest a folder with the run's means over [t0, t1] (see the module doc); returns
     a dict of what was averaged (also written as dest/window.json)."""
@@ -171,13 +165,13 @@ def rewindow(out_dir, t0, t1, dest):
         if (out_dir / name).is_file():
             shutil.copy(out_dir / name, dest / name)
     for name, (rows, _) in sections.items():
-        _write_table(dest / "probes" / f"{name}_mean.csv",
-                     ("y", "U_mean", "U_rms", "V_mean", "V_rms", "wet_fraction"), rows)
+        write_csv(dest / "probes" / f"{name}_mean.csv",
+                  ("y", "U_mean", "U_rms", "V_mean", "V_rms", "wet_fraction"), rows, digits=12)
     if mean is not None:
         X, Y = mean.mesh()
         cols = [X, Y] + [mean[c] for c in GRID_COLUMNS[2:]]
-        _write_table(dest / "grid" / "mean.csv", GRID_COLUMNS,
-                     np.column_stack([c.ravel() for c in cols]))
+        write_csv(dest / "grid" / "mean.csv", GRID_COLUMNS,
+                  np.column_stack([c.ravel() for c in cols]), digits=12)
         t_last, last = frames[-1]
         rel = os.path.relpath(Path(last).resolve(), dest)
         (dest / "grid.pvd").write_text(

@@ -21,8 +21,8 @@ namespace {
 int check_case(const std::string& file) {
   const porosph::CaseSpec spec = porosph::load_case(file);
   const porosph::ParticleStore ps = porosph::particles_from_case(spec);
-  fmt::print("{}: valid case '{}'\n  fluid particles: {}\n  wall particles:  {}\n  dx = {} m, "
-             "h = {} m, end time {} s\n",
+  fmt::print("{}: valid case '{}'\n  fluid particles: {}\n  wall particles:  {}\n  dx = {:.6g} m, "
+             "h = {:.6g} m, end time {:.6g} s\n",
              file, spec.name, ps.count(porosph::ParticleKind::fluid),
              ps.count(porosph::ParticleKind::wall), spec.numerics.dx,
              spec.numerics.dx * spec.numerics.h_over_dx, spec.time.end);

@@ -3,34 +3,29 @@
 
     /usr/bin/python3 tools/inflow.py OUT [--from T0] [--to T1] [--target U0] [--csv FILE]
 
-Reads OUT/timeseries.csv (columns t, dt, inflow_u, fluid_volume, step, ppe_iterations) and
-OUT/case.resolved.yaml (the damping zone's target `velocity` and `spin_up`). The 1 s windows are
-(s, s + 1] for whole seconds s from T0 (default: the zone's spin_up) to T1 (default: the run's
-end); each window's mean is weighted by the steps' dt, so it is the time average of the inflow
-over the window however the step size varies. Prints the largest deviation of a window's mean
-from the target (issue 4 asks 2 %), the mean over T0-T1, the volume change and the steps;
---csv writes every window's mean. Exit 2 on a folder without a damping zone's inflow column.
-The solver's summary.json has the same figure over its own windows from spin_up
-(`inflow.max_abs_deviation_1s_mean`); this tool gives it from any T0, e.g. after a seiche.
+Reads OUT/timeseries.csv (columns t, dt, inflow_u, inflow_rms_deviation, fluid_volume, step,
+ppe_iterations) and OUT/case.resolved.yaml (the damping zone's target `velocity` and `spin_up`).
+The 1 s windows are (s, s + 1] for whole seconds s from T0 (default: the zone's spin_up) to T1
+(default: the run's end); each window's mean is weighted by the steps' dt, so it is the time
+average of the inflow over the window however the step size varies. Prints the largest deviation
+of a window's mean from the target (issue 4 asks 2 %), the time from which every window holds
+2 %, the mean over T0-T1, the volume change and the steps; --csv writes every window's mean.
+Exit 2 on a folder without a damping zone's inflow column. The solver's summary.json has the
+same figure over its own windows from spin_up (`inflow.max_abs_deviation_1s_mean`); this tool
+gives it from any T0, e.g. after a seiche. tools/post_flume.py puts the same in its summary
+(porosph_post/inflow.py).
 """
 
 import argparse
-import math
 import sys
 from pathlib import Path
 
 import numpy as np
-import yaml
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-def one_second_means(t, dt, u, t0, t1):
-    """[(s, mean)] of the dt-weighted means of u over the steps ending in (s, s + 1]."""
-    rows = []
-    for s in range(int(math.ceil(t0 - 1e-9)), int(math.floor(t1 + 1e-9))):
-        m = (t > s + 1e-9) & (t <= s + 1 + 1e-9)
-        if m.any():
-            rows.append((s, float((u[m] * dt[m]).sum() / dt[m].sum())))
-    return rows
+from porosph_post import inflow  # noqa: E402
+from porosph_post.tables import write_csv  # noqa: E402
 
 
 def main(argv=None):
@@ -41,54 +36,30 @@ def main(argv=None):
     p.add_argument("--target", type=float, help="target velocity [m/s] (default the zone's velocity)")
     p.add_argument("--csv", type=Path, help="write every window's mean here")
     a = p.parse_args(argv)
-    ts, case_path = a.out / "timeseries.csv", a.out / "case.resolved.yaml"
     try:
-        zone = ((yaml.safe_load(case_path.read_text()) or {}).get("flow") or {}).get("damping_zone") or {}
-        d = np.genfromtxt(ts, delimiter=",", names=True)
-    except OSError as e:
+        rec = inflow.read_inflow(a.out, a.t0, a.t1, a.target)
+    except (OSError, inflow.InflowError) as e:
         print(f"inflow: error: {e}", file=sys.stderr)
         return 2
-    names = d.dtype.names or ()
-    for col in ("t", "dt", "inflow_u"):
-        if col not in names:
-            print(f"inflow: error: {ts}: no column '{col}' (a run without flow.damping_zone has no inflow)",
-                  file=sys.stderr)
-            return 2
-    d = np.atleast_1d(d)
-    target = a.target if a.target is not None else zone.get("velocity")
-    if target is None or not float(target) > 0:
-        print(f"inflow: error: {case_path}: no flow.damping_zone.velocity; give --target", file=sys.stderr)
-        return 2
-    target = float(target)
-    t, dt, u = d["t"], d["dt"], d["inflow_u"]
-    t0 = a.t0 if a.t0 is not None else float(zone.get("spin_up", 0.0))
-    t1 = a.t1 if a.t1 is not None else float(t.max())
-    rows = one_second_means(t, dt, u, t0, t1)
-    if not rows:
-        print(f"inflow: error: {ts}: no whole 1 s window between {t0:g} and {t1:g} s "
-              f"(the run reaches {t.max():g} s)", file=sys.stderr)
-        return 2
-    dev = [abs(m / target - 1) for _, m in rows]
-    k = int(np.argmax(dev))
-    inside = (t > rows[0][0]) & (t <= rows[-1][0] + 1)
-    mean = float((u[inside] * dt[inside]).sum() / dt[inside].sum())
-    print(f"inflow: {a.out}: {len(rows)} windows of 1 s from {rows[0][0]} to {rows[-1][0] + 1} s; "
-          f"largest deviation of a 1 s mean from U0 = {target:g} m/s: {100 * dev[k]:.2f} % "
-          f"({rows[k][0]}-{rows[k][0] + 1} s, {rows[k][1]:.4f} m/s); mean {mean:.4f} m/s")
-    over = [(s, m) for s, m in rows if abs(m / target - 1) > 0.02]
+    w = rec.windows
+    k = next(i for i, x in enumerate(w) if x.start == rec.max_window)
+    print(f"inflow: {a.out}: {len(w)} windows of 1 s from {w[0].start:g} to {w[-1].start + 1:g} s; "
+          f"largest deviation of a 1 s mean from U0 = {rec.target:g} m/s: {100 * rec.max_deviation:.2f} % "
+          f"({w[k].start:g}-{w[k].start + 1:g} s, {w[k].u_mean:.4f} m/s); mean {rec.u_mean:.4f} m/s")
+    over = [x for x in w if abs(x.deviation) > inflow.HOLD]
     print(f"inflow: windows beyond 2 %: {len(over)}" +
-          ("" if not over else " (" + ", ".join(f"{s}-{s + 1} s: {m:.4f}" for s, m in over[:10]) +
+          ("" if not over else " (" + ", ".join(f"{x.start:g}-{x.start + 1:g} s: {x.u_mean:.4f}"
+                                               for x in over[:10]) +
            (", ..." if len(over) > 10 else "") + ")"))
-    if "fluid_volume" in names and "step" in names:
-        v = d["fluid_volume"]
-        extra = f", PPE iterations {d['ppe_iterations'].mean():.1f} a step" if "ppe_iterations" in names else ""
-        print(f"inflow: run to {t.max():g} s in {int(d['step'][-1])} steps; volume {v[0]:.6g} -> "
-              f"{v[-1]:.6g} ({100 * (v[-1] / v[0] - 1):+.2f} %){extra}")
+    held = (f"every window from {rec.held_from:g} s on" if np.isfinite(rec.held_from)
+            else "not the last window")
+    print(f"inflow: within 2 %: {held}; inlet profile RMS deviation {rec.profile_rms_mean:.4g} m/s (mean)")
+    if np.isfinite(rec.volume_change):
+        print(f"inflow: run to {rec.end_time:g} s in {rec.steps} steps; volume change "
+              f"{100 * rec.volume_change:+.2f} %")
     if a.csv:
-        with open(a.csv, "w") as f:
-            f.write("t_start,t_end,inflow_u_mean,deviation\n")
-            for s, m in rows:
-                f.write(f"{s},{s + 1},{m:.10g},{m / target - 1:.6g}\n")
+        write_csv(a.csv, ["t_start", "t_end", "inflow_u_mean", "deviation", "profile_rms_mean"],
+                  [[x.start, x.start + 1, x.u_mean, x.deviation, x.profile_rms] for x in w])
     return 0
 
 

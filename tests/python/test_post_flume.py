@@ -44,6 +44,9 @@ YS = np.round(0.005 + SPACING * np.arange(100), 10)  # 0.005 ... 0.995
 DRY_ABOVE = 0.9
 SECTIONS = [("up_x0.5", 0.5), ("in_x1.25", 1.25), ("wake_x2.0", 2.0), ("far_x3.0", 3.0)]
 RMS = 0.01
+# The inflow record of the synthetic run: u = 1.05 U_IN up to t = 10 s, then U_IN (1 + 0.01
+# sin(2 pi t)), sampled every 10 ms to 20 s; inflow_rms_deviation 0.03 m/s, then 0.04 m/s.
+U_IN, INFLOW_DT, SETTLE = 0.5, 0.01, 10.0
 
 def case_text(dx):
     return f"""\
@@ -60,6 +63,8 @@ porous:
     porosity: 0.5
     closure: wu2020
     d50: 0.01
+flow:
+  damping_zone: {{x_min: 3.5, x_max: 4.0, velocity: {U_IN}, spin_up: 5}}
 output:
   directory: "out"
   interval: 1
@@ -120,6 +125,14 @@ def write_folder(root, dx=0.01, scale=1.0):
                 vals = [XS[i], YS[j], u[j, i], v[j, i], w[j, i], RMS, RMS, 0.0, 0.0 if dry[j, i] else 1.0]
                 f.write(",".join("nan" if not math.isfinite(q) else f"{q:.12g}" for q in vals) + "\n")
     write_vti_with_vtk(root / "grid" / "grid_000000.vti", u, v, w, time=20.0)
+    t = INFLOW_DT * np.arange(1, 2001)
+    u_in = np.where(t <= SETTLE + 1e-9, 1.05 * U_IN, U_IN * (1 + 0.01 * np.sin(2 * math.pi * t)))
+    rms_in = np.where(t <= SETTLE + 1e-9, 0.03, 0.04)
+    vol = 1.0 - 0.01 * t / t[-1]
+    with open(root / "timeseries.csv", "w") as f:
+        f.write("t,dt,step,ppe_iterations,fluid_volume,inflow_u,inflow_rms_deviation\n")
+        for k in range(len(t)):
+            f.write(f"{t[k]:.10g},{INFLOW_DT},{k + 1},20,{vol[k]:.12g},{u_in[k]:.12g},{rms_in[k]:.12g}\n")
     (root / "grid.pvd").write_text(
         '<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">\n'
         '<Collection>\n<DataSet timestep="20" group="" part="0" file="grid/grid_000000.vti"/>\n'
@@ -189,6 +202,28 @@ class PostFlumeSynthetic(unittest.TestCase):
         for name in flume.RUN_FIGURES:
             self.assertEqual((self.post / name).read_bytes()[:8], b"\x89PNG\r\n\x1a\n", name)
             self.assertIn(f"]({name})", (self.post / "summary.md").read_text())
+
+    def test_inflow_one_second_means(self):
+        # Windows (s, s + 1] from spin_up = 5 s to 20 s: 5 at 1.05 U_IN (5 % off), then 10 over
+        # whole periods of the sine, whose 100 equally spaced samples sum to 0: U_IN exactly.
+        inf = self.metrics["inflow"]
+        self.assertEqual(inf["windows"], 15)
+        self.assertEqual(inf["beyond"], 5)
+        self.assertAlmostEqual(inf["max_deviation"], 0.05, delta=1e-9)
+        self.assertEqual(inf["held_from"], SETTLE)
+        self.assertAlmostEqual(inf["u_mean"], U_IN * (5 * 1.05 + 10) / 15, delta=1e-9)
+        self.assertAlmostEqual(inf["profile_rms_mean"], (5 * 0.03 + 10 * 0.04) / 15, delta=1e-9)
+        v_first, v_last = 1 - 0.01 * INFLOW_DT / 20, 0.99  # the volume falls linearly by 1 % to 20 s
+        self.assertAlmostEqual(inf["volume_change"], v_last / v_first - 1, delta=1e-12)
+        with open(self.post / "inflow.csv") as f:
+            rows = list(csv.DictReader(f))
+        self.assertEqual([int(r["t_start"]) for r in rows], list(range(5, 20)))
+        for r in rows:
+            expect = 0.05 if int(r["t_start"]) < SETTLE else 0.0
+            self.assertAlmostEqual(float(r["deviation"]), expect, delta=1e-9)
+        summary = (self.post / "summary.md").read_text()
+        self.assertIn("| 1 s windows / beyond 2 % | 15 / 5 |", summary)
+        self.assertIn("every window from t = 10 s on", summary)
 
     def test_a_negative_bridge_gap_is_refused(self):
         r = subprocess.run([sys.executable, str(REPO_ROOT / "tools" / "post_flume.py"), str(self.out),

@@ -29,15 +29,16 @@ import numpy as np
 import yaml
 
 from . import grid as gridio
+from . import inflow as inflowio
 from . import window
 from .tables import write_csv
 
 #: Figures written by `postprocess` for a run with probe sections and output.grid.
 RUN_FIGURES = ("field_last.png", "field_mean.png", "vorticity_mean.png", "profiles_U.png",
-               "profiles_V.png", "nearbed_U.png")
+               "profiles_V.png", "nearbed_U.png", "inflow.png")
 #: CSV tables written by `postprocess`.
 RUN_TABLES = ("sections.csv", "back_vortex.csv", "vortex_centres.csv", "internal_velocity.csv",
-              "nearbed_U.csv", "through_flow.csv", "shear_layer.csv")
+              "nearbed_U.csv", "through_flow.csv", "shear_layer.csv", "inflow.csv")
 #: Figures and tables written by `convergence`.
 CONVERGENCE_FILES = ("convergence_U.png", "convergence_V.png", "convergence.csv",
                      "convergence_back_vortex.csv")
@@ -665,6 +666,36 @@ def _nearbed_figure(run, y_nb, xs, u, bv, path):
     plt.close(fig)
 
 
+def _inflow_figure(inf, path):
+    """The depth-averaged inflow per step and its 1 s means against U0 +- 2 %, and the RMS
+    deviation of the inlet profile from the target profile."""
+    plt = _plt()
+    fig, (ax, bx) = plt.subplots(2, 1, figsize=(9, 5.2), sharex=True)
+    u0 = inf.target
+    ax.plot(inf.t, inf.u, color="0.7", linewidth=0.5, label="inflow_u, per step")
+    starts = np.array([w.start for w in inf.windows])
+    ax.plot(starts + 0.5, [w.u_mean for w in inf.windows], "b.", markersize=4, label="1 s means")
+    ax.axhline(u0, color="k", linewidth=0.8)
+    for f in (1 - inflowio.HOLD, 1 + inflowio.HOLD):
+        ax.axhline(f * u0, color="r", linestyle="--", linewidth=0.8)
+    ax.axvline(inf.spin_up, color="g", linestyle=":", label=f"spin-up {inf.spin_up:g} s")
+    if math.isfinite(inf.held_from):
+        ax.axvline(inf.held_from, color="m", linestyle="--", label=f"within 2 % from {inf.held_from:g} s")
+    ax.set_ylim(u0 * 0.9, u0 * 1.1)
+    ax.set_ylabel("depth-averaged U [m/s]")
+    ax.set_title(f"inflow: largest 1 s deviation {100 * inf.max_deviation:.2f} % of U0 = {u0:g} m/s "
+                 f"after {inf.t0:g} s; {inf.beyond} windows beyond 2 %")
+    ax.legend(fontsize=7, ncol=2)
+    bx.plot(inf.t, inf.profile_rms, color="0.6", linewidth=0.5, label="per step")
+    bx.plot(starts + 0.5, [w.profile_rms for w in inf.windows], "b.", markersize=4, label="1 s means")
+    bx.set_xlabel("t [s]")
+    bx.set_ylabel("RMS of U - u_t(y) [m/s]")
+    bx.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
 def _placeholder(path, text):
     plt = _plt()
     fig, ax = plt.subplots(figsize=(6, 2))
@@ -706,6 +737,10 @@ def postprocess(out_dir, dest=None, block_index=0, bridge_gap=BRIDGE_GAP_OVER_H)
     tf = through_flow(run.mean, b, 2 * run.h, porosity=n_last)
     sl = shear_layer(run.mean, b)
     psi = stream_function(run.mean, b.y_bed) if run.mean is not None else None
+    try:
+        inf, no_inflow = inflowio.read_inflow(run.out_dir), ""
+    except (OSError, inflowio.InflowError) as e:
+        inf, no_inflow = None, str(e)
 
     # figures
     if run.last is not None:
@@ -731,6 +766,11 @@ def postprocess(out_dir, dest=None, block_index=0, bridge_gap=BRIDGE_GAP_OVER_H)
         notes.append(f"{no_grid[0].upper()}{no_grid[1:]}: no mean-field figures or back-vortex "
                      "metrics.")
         y_nb, xs, u_nb = None, np.array([]), np.array([])
+    if inf is not None:
+        _inflow_figure(inf, dest / "inflow.png")
+    else:
+        _placeholder(dest / "inflow.png", f"no inflow: {no_inflow}")
+        notes.append(f"No inflow record: {no_inflow}.")
     if run.sections:
         _profile_figure(run, "U", dest / "profiles_U.png")
         _profile_figure(run, "V", dest / "profiles_V.png")
@@ -776,6 +816,9 @@ def postprocess(out_dir, dest=None, block_index=0, bridge_gap=BRIDGE_GAP_OVER_H)
                [list(c) for c in sl.columns])
     write_csv(dest / "nearbed_U.csv", ["x", "U_mean"],
                [[float(x), float(u)] for x, u in zip(xs, u_nb)])
+    write_csv(dest / "inflow.csv", ["t_start", "t_end", "inflow_u_mean", "deviation", "profile_rms_mean"],
+              [[w.start, w.start + 1, w.u_mean, w.deviation, w.profile_rms]
+               for w in (inf.windows if inf is not None else [])])
 
     metrics = {
         "case": run.name, "out_dir": str(run.out_dir), "status": run.status, "dx": run.dx,
@@ -786,13 +829,34 @@ def postprocess(out_dir, dest=None, block_index=0, bridge_gap=BRIDGE_GAP_OVER_H)
         "through_flow": asdict(tf),
         "shear_layer": {k: v for k, v in asdict(sl).items() if k != "columns"},
         "sections": [s.name for s in run.sections],
+        "inflow": inf.metrics() if inf is not None else None,
     }
     (dest / "metrics.json").write_text(json.dumps(metrics, indent=2, default=float, allow_nan=True))
-    _write_summary(run, bv, iv_mean, iv_last, tf, sl, notes, dest, bridge_gap * b.height)
+    _write_summary(run, bv, iv_mean, iv_last, tf, sl, inf, notes, dest, bridge_gap * b.height)
     return metrics
 
 
-def _write_summary(run, bv, iv_mean, iv_last, tf, sl, notes, dest, bv_gap):
+def _inflow_lines(inf):
+    if inf is None:
+        return ["![inflow (none in this run)](inflow.png)", ""]
+    held = (f"every window from t = {inf.held_from:g} s on" if math.isfinite(inf.held_from)
+            else "not the last window")
+    return [
+        f"| inflow (damping zone target U0 = {_fmt(inf.target, 'm/s')}), 1 s means over "
+        f"{_fmt(inf.t0, 's')}-{_fmt(inf.windows[-1].start + 1, 's')} | value |", "|---|---|",
+        f"| largest deviation of a 1 s mean from U0 | {_fmt(100 * inf.max_deviation)} % "
+        f"({_fmt(inf.max_window)}-{_fmt(inf.max_window + 1)} s) |",
+        f"| 1 s windows / beyond {100 * inflowio.HOLD:g} % | {len(inf.windows)} / {inf.beyond} |",
+        f"| within {100 * inflowio.HOLD:g} % | {held} |",
+        f"| mean inflow | {_fmt(inf.u_mean, 'm/s')} |",
+        f"| inlet profile: mean RMS of U - u_t(y) | {_fmt(inf.profile_rms_mean, 'm/s')} |",
+        f"| fluid volume change over the run | {_fmt(100 * inf.volume_change)} % |",
+        "",
+        "![inflow](inflow.png)", "",
+    ]
+
+
+def _write_summary(run, bv, iv_mean, iv_last, tf, sl, inf, notes, dest, bv_gap):
     b = run.block
     lines = [
         f"# {run.name}: porous block in a current",
@@ -838,6 +902,7 @@ def _write_summary(run, bv, iv_mean, iv_last, tf, sl, notes, dest, bv_gap):
         f"| spreading rate d delta_w / dx over x = {_fmt(sl.fit_range[0])}-{_fmt(sl.fit_range[1])} m | {_fmt(sl.rate)} |",
         f"| a plane turbulent mixing layer's, {MIXING_LAYER_RATE:g} lambda (lambda = {_fmt(sl.lam)}) | {_fmt(sl.rate_mixing_layer)} |",
         "",
+    ] + _inflow_lines(inf) + [
         "![velocity, last snapshot](field_last.png)", "",
         "![mean velocity](field_mean.png)", "",
         "![mean vorticity](vorticity_mean.png)", "",

@@ -301,6 +301,13 @@ class PostToolsTest(unittest.TestCase):
                               capture_output=True, text=True)
         self.assertEqual(proc.returncode, 2)
         self.assertIn("no column 'inflow_u'", proc.stderr)
+        # A malformed table: a clear message with the file, exit 2, no traceback.
+        (out / "timeseries.csv").write_text("t,dt,inflow_u\n0.1,0.1,1\n0.2,0.1\n")
+        proc = subprocess.run([sys.executable, str(REPO_ROOT / "tools" / "inflow.py"), str(out)],
+                              capture_output=True, text=True)
+        self.assertEqual(proc.returncode, 2)
+        self.assertIn("timeseries.csv: not a readable table", proc.stderr)
+        self.assertNotIn("Traceback", proc.stderr)
 
 
 if __name__ == "__main__":

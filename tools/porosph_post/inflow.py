@@ -79,8 +79,14 @@ def read_inflow(out_dir, t0=None, t1=None, target=None):
     inflow to measure, OSError when a file cannot be read."""
     out_dir = Path(out_dir)
     ts, case_path = out_dir / "timeseries.csv", out_dir / "case.resolved.yaml"
-    zone = ((yaml.safe_load(case_path.read_text()) or {}).get("flow") or {}).get("damping_zone") or {}
-    d = np.genfromtxt(ts, delimiter=",", names=True)
+    try:
+        zone = ((yaml.safe_load(case_path.read_text()) or {}).get("flow") or {}).get("damping_zone") or {}
+    except yaml.YAMLError as e:
+        raise InflowError(f"{case_path}: not readable as YAML ({e})") from e
+    try:
+        d = np.genfromtxt(ts, delimiter=",", names=True)
+    except ValueError as e:
+        raise InflowError(f"{ts}: not a readable table ({e})") from e
     names = d.dtype.names or ()
     for col in ("t", "dt", "inflow_u"):
         if col not in names:

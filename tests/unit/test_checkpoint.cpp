@@ -234,5 +234,15 @@ TEST_F(Checkpoints, ResumeRefusesAnotherCaseAndCorruptCheckpoints) {
   EXPECT_THROW(run_case(spec, resume_run(root / "nothing_here", 0.02)), InputError);
 }
 
+// A run resumed at t = 40 of 100 that took 60 s of wall time to reach t = 50 has 50 s of
+// simulated time left at 6 s per simulated second: 300 s, not the 60 (1 - 0.5) / 0.5 = 60 s a
+// rate over the whole 0-50 s would give.
+TEST(Progress, RemainingTimeCountsOnlyThisInvocationsSteps) {
+  EXPECT_NEAR(remaining_wall_seconds(60.0, 40.0, 50.0, 100.0), 300.0, 1e-9);
+  EXPECT_NEAR(remaining_wall_seconds(60.0, 0.0, 50.0, 100.0), 60.0, 1e-9);  // from t = 0
+  EXPECT_EQ(remaining_wall_seconds(5.0, 40.0, 40.0, 100.0), 0.0);   // no step yet
+  EXPECT_EQ(remaining_wall_seconds(5.0, 40.0, 100.0, 100.0), 0.0);  // at the end
+}
+
 }  // namespace
 }  // namespace porosph

@@ -65,6 +65,16 @@ class StopSignals {
   void (*old_term_)(int);
 };
 
+}  // namespace
+
+double remaining_wall_seconds(double elapsed, Real t_start, Real t, Real t_end) {
+  const double done = t - t_start;
+  if (done <= 0 || t >= t_end) return 0.0;
+  return elapsed * (t_end - t) / done;
+}
+
+namespace {
+
 std::string hms(double s) {
   const auto t = static_cast<long>(s + 0.5);
   return fmt::format("{:02d}:{:02d}:{:02d}", t / 3600, (t / 60) % 60, t % 60);
@@ -73,8 +83,8 @@ std::string hms(double s) {
 /// A live progress line on a terminal, plain periodic log lines otherwise.
 class Progress {
  public:
-  Progress(Real t_end, bool quiet)
-      : t_end_(t_end), quiet_(quiet), tty_(isatty(fileno(stderr)) != 0),
+  Progress(Real t_start, Real t_end, bool quiet)
+      : t_start_(t_start), t_end_(t_end), quiet_(quiet), tty_(isatty(fileno(stderr)) != 0),
         start_(std::chrono::steady_clock::now()) {}
 
   void update(Real t, std::int64_t step, Real dt, int ppe_it, bool force = false) {
@@ -84,7 +94,7 @@ class Progress {
     if (!force && el - last_ < interval) return;
     last_ = el;
     const double frac = t_end_ > 0 ? t / t_end_ : 1.0;
-    const double eta = frac > 0 ? el * (1.0 - frac) / frac : 0.0;
+    const double eta = remaining_wall_seconds(el, t_start_, t, t_end_);
     const std::string line = fmt::format(
         "t = {:.4f} s ({:5.1f}%)  step {}  dt {:.2e} s  PPE {} it  elapsed {}  ETA {}", t,
         100.0 * frac, step, dt, ppe_it, hms(el), hms(eta));
@@ -103,6 +113,7 @@ class Progress {
   }
 
  private:
+  Real t_start_;
   Real t_end_;
   bool quiet_;
   bool tty_;
@@ -416,7 +427,7 @@ RunResult run_case(const CaseSpec& spec_in, const RunOptions& opt) {
   };
 
   StopSignals signals;
-  Progress progress(t_end, opt.quiet);
+  Progress progress(sim.time(), t_end, opt.quiet);
   std::string status = "completed";
   auto finish = [&](const std::string& st) {
     result.steps = sim.steps();

@@ -36,6 +36,12 @@ struct RunResult {
 /// the last good state.
 RunResult run_case(const CaseSpec& spec, const RunOptions& options);
 
+/// Seconds of wall time left when this invocation started at simulated time t_start, has run
+/// `elapsed` seconds and reached t of t_end: the rate of this invocation's own steps, so that a
+/// resumed run does not count the time before its checkpoint as done in no time. 0 before any
+/// progress or at the end.
+double remaining_wall_seconds(double elapsed, Real t_start, Real t, Real t_end);
+
 /// File names inside an output folder.
 inline constexpr const char* kCheckpointFile = "checkpoint.bin";           ///< newest
 inline constexpr const char* kPreviousCheckpointFile = "checkpoint.prev.bin";  ///< the one before

@@ -30,6 +30,7 @@ over a porous block (n = 0.45) 0.4 m long and 0.12 m high, for 0.3 s. Checked:
 """
 
 import csv
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -179,6 +180,102 @@ def check_window(porosph, scratch):
           f"--window past the end: rc {r.returncode}, {r.stderr!r}")
 
 
+def compare_sampled(sampled, solver, where):
+    """A grid sampled again from the particles against the solver's snapshot: the same dry
+    nodes, the values to round-off (1e-9 of the field's largest |value|, at least 1e-12)."""
+    for name in ("U", "V", "vorticity", "pressure", "porosity"):
+        a, b = sampled[name], solver[name]
+        check(np.array_equal(np.isnan(a), np.isnan(b)), f"{where}: {name} is dry at other nodes")
+        if not np.isfinite(b).any():
+            continue
+        err, scale = np.nanmax(np.abs(a - b)), max(np.nanmax(np.abs(b)), 1e-3)
+        check(err <= 1e-9 * scale, f"{where}: {name} differs from the solver's by {err} (of {scale})")
+
+
+def check_regrid(porosph, scratch):
+    """post_flume.py --regrid (porosph_post.regrid) against the solver's own grid sampling."""
+    from porosph_post import regrid, window
+    import yaml
+
+    out = scratch / "out"
+    case = yaml.safe_load((out / "case.resolved.yaml").read_text())
+    own = regrid.GridSpec(lo=(0.01, 0.01), hi=(0.99, 0.21), spacing=0.02)
+    snaps = dict(regrid.snapshot_entries(out))
+    solver_frames = gridio.read_pvd(out / "grid.pvd")
+    check(len(snaps) == len(solver_frames) == 4, f"{len(snaps)} particle and {len(solver_frames)} grid snapshots")
+    # 1. Every snapshot on the case's own grid (periodic x: nodes within 2h of x = 0 and 1 m see
+    #    particles across the seam; a porous block; dry nodes above the surface).
+    sampler = regrid.Sampler.from_case(case)
+    for (t, grid_path), (tp, part_path) in zip(solver_frames, sorted(snaps.items())):
+        check(abs(t - tp) < 1e-9, f"snapshot times {t} and {tp}")
+        compare_sampled(regrid.sample_snapshot(part_path, sampler, own), gridio.read_vti(grid_path),
+                        f"regrid t = {t:g} s")
+    # 2. With numerics.h_scaling: porosity (the support of particle j is 2h / sqrt(n_j)); n = 0.8
+    #    keeps that support (0.058 m) within the three wall layers under the block.
+    (scratch / "h_scaled.yaml").write_text(
+        CASE.replace("numerics: {dx: ", "numerics: {h_scaling: porosity, dx: ")
+        .replace("porosity: 0.45", "porosity: 0.8").replace("time: {end: 0.3}", "time: {end: 0.1}"))
+    out_h = scratch / "out_h_scaled"
+    r = subprocess.run([str(porosph), "run", str(scratch / "h_scaled.yaml"), "--out", str(out_h),
+                        "--overwrite", "--quiet", "--threads", "1"], capture_output=True, text=True)
+    check(r.returncode == 0, f"porosph run (h_scaling porosity) failed ({r.returncode}):\n{r.stderr}")
+    case_h = yaml.safe_load((out_h / "case.resolved.yaml").read_text())
+    sampler_h = regrid.Sampler.from_case(case_h)
+    check(sampler_h.h_scaled, "h_scaling: porosity not read")
+    t, grid_path = gridio.read_pvd(out_h / "grid.pvd")[-1]
+    compare_sampled(regrid.sample_snapshot(dict(regrid.snapshot_entries(out_h))[t], sampler_h, own),
+                    gridio.read_vti(grid_path), f"regrid, h_scaling porosity, t = {t:g} s")
+    # 3. post_flume --regrid on the case's own grid over the case's window: the solver's means
+    #    (on the run with a snapshot at every probe sample, as the solver's running mean samples).
+    post = [sys.executable, str(REPO_ROOT / "tools" / "post_flume.py"), str(scratch / "out_every_sample")]
+    dest = scratch / "regrid_own"
+    r = subprocess.run(post + ["--regrid", "0.01", "0.01", "0.99", "0.21", "0.02", "--out", str(dest)],
+                       capture_output=True, text=True)
+    check(r.returncode == 0, f"post_flume --regrid failed:\n{r.stdout}{r.stderr}")
+    mine, solver = gridio.read_mean(dest / "averaged"), gridio.read_mean(scratch / "out_every_sample")
+    for col in ("U_mean", "V_mean", "U_rms", "V_rms", "vorticity_mean", "wet_fraction"):
+        a, b = mine[col], solver[col]
+        tol = 1e-9 * (np.nanmax(np.abs(b)) if col == "vorticity_mean" else 1.0)
+        check(np.array_equal(np.isnan(a), np.isnan(b)) and np.nanmax(np.abs(a - b)) < tol,
+              f"--regrid on the case's grid: {col} differs from the solver's mean by "
+              f"{np.nanmax(np.abs(a - b))}")
+    post = [sys.executable, str(REPO_ROOT / "tools" / "post_flume.py"), str(out)]
+    for name in flume.RUN_FIGURES + flume.RUN_TABLES + ("summary.md", "metrics.json"):
+        check((dest / name).is_file(), f"--regrid: no {name}")
+    # 4. A finer grid over another region: the nodes it shares with the case's grid (every other
+    #    one) carry the solver's values; the last snapshot is written as a .vti VTK reads.
+    dest = scratch / "regrid_fine"
+    r = subprocess.run(post + ["--regrid", "0.21", "0.01", "0.79", "0.21", "0.01", "--window", "0.2", "0.3",
+                               "--out", str(dest)], capture_output=True, text=True)
+    check(r.returncode == 0, f"post_flume --regrid (fine) failed:\n{r.stdout}{r.stderr}")
+    _, arrays, t_last = vtk_read(dest / "averaged" / "grid" / "regrid_last.vti")
+    fine = gridio.read_vti(dest / "averaged" / "grid" / "regrid_last.vti")
+    check(fine["U"].shape == (21, 59) and abs(t_last - 0.3) < 1e-9,
+          f"regrid_last.vti: shape {fine['U'].shape}, TIME {t_last}")
+    check(np.array_equal(arrays["U"].reshape(fine["U"].shape), fine["U"], equal_nan=True),
+          "regrid_last.vti: VTK and porosph_post.grid read different values")
+    coarse = gridio.read_vti(solver_frames[-1][1])
+    i0 = int(round((0.21 - 0.01) / 0.02))
+    for name in ("U", "V", "pressure", "porosity"):
+        a, b = fine[name][::2, ::2], coarse[name][:, i0:i0 + 30]
+        check(np.array_equal(np.isnan(a), np.isnan(b)) and
+              np.nanmax(np.abs(a - b)) <= 1e-9 * max(np.nanmax(np.abs(b)), 1e-3),
+              f"--regrid fine grid: {name} at the shared nodes differs from the solver's")
+    info = json.loads((dest / "averaged" / "window.json").read_text())
+    check(np.allclose(info["grid_snapshots"], [0.2, 0.3], atol=1e-9) and "particle" in info["grid_from"],
+          f"window.json: {info}")
+    # 5. Bad input: an empty box, and a run without particle snapshots.
+    r = subprocess.run(post + ["--regrid", "0.5", "0.01", "0.4", "0.21", "0.02", "--out", str(scratch / "regrid_bad")],
+                       capture_output=True, text=True)
+    check(r.returncode == 2 and "max must be > min" in r.stderr and not (scratch / "regrid_bad").exists(),
+          f"--regrid with max < min: rc {r.returncode}, {r.stderr!r}")
+    try:
+        window.rewindow(dest / "averaged", 0.2, 0.3, scratch / "regrid_none", own)
+        check(False, "--regrid on a folder without particles.pvd was not refused")
+    except FileNotFoundError as e:
+        check("particles.pvd" in str(e), f"no particles.pvd: {e}")
+
+
 def main():
     porosph, scratch = Path(sys.argv[1]), Path(sys.argv[2])
     scratch.mkdir(parents=True, exist_ok=True)
@@ -280,8 +377,10 @@ def main():
         p = out / "post" / name
         check(p.is_file() and p.stat().st_size > 0, f"post-processing did not write {p}")
     check_window(porosph, scratch)
+    check_regrid(porosph, scratch)
     print(f"post_flume_run: {len(entries)} .vti snapshots read back by VTK; t = 0 field exact; "
-          f"grid mean = section mean; {len(flume.RUN_FIGURES)} figures written; --window = solver means")
+          f"grid mean = section mean; {len(flume.RUN_FIGURES)} figures written; --window = solver means; "
+          f"--regrid = solver sampling")
     return 0
 
 

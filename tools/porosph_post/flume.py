@@ -4,7 +4,9 @@
     /usr/bin/python3 tools/post_flume.py OUT [--out DIR]
     /usr/bin/python3 tools/post_flume.py --convergence OUT_A OUT_B ... --out DIR [--reference OUT]
     Both take --window T0 T1 (the means over T0-T1 s taken again from the run's snapshots and
-    probe samples, porosph_post.window) and --bridge-gap G (docs/post-processing.md).
+    probe samples, porosph_post.window), --regrid XMIN YMIN XMAX YMAX SPACING (the grid means
+    sampled again from the particle snapshots on another grid, porosph_post.regrid) and
+    --bridge-gap G (docs/post-processing.md).
 
 Reads OUT/case.resolved.yaml (porous zones, probe sections, grid), OUT/probes/<section>_mean.csv,
 OUT/grid/mean.csv and the last snapshot of OUT/grid.pvd, and writes into OUT/post/ (or --out):
@@ -30,6 +32,7 @@ import yaml
 
 from . import grid as gridio
 from . import inflow as inflowio
+from . import regrid
 from . import window
 from .tables import write_csv
 
@@ -1021,6 +1024,12 @@ def convergence(out_dirs, dest, reference=None, block_index=0, bridge_gap=BRIDGE
 
 # --- command line -----------------------------------------------------------------------------------
 
+def run_window(out_dir):
+    """The case's probes.averaging window, cut at the time the run reached (as load_run does)."""
+    run = load_run(out_dir)
+    return run.averaging
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(prog="post_flume", description=__doc__.split("\n\n")[0])
     p.add_argument("out_dirs", nargs="+", type=Path, help="porosph output folder(s)")
@@ -1033,6 +1042,11 @@ def main(argv=None):
                    help="average over T0-T1 s again from the run's grid snapshots and probe samples "
                         "instead of using its means over probes.averaging (porosph_post.window); "
                         "the averaged folder goes to DIR/averaged (default DIR: OUT/post_T0-T1)")
+    p.add_argument("--regrid", type=float, nargs=5, metavar=("XMIN", "YMIN", "XMAX", "YMAX", "SPACING"),
+                   help="sample the grid means again from the run's particle snapshots on this grid "
+                        "instead of using its output.grid (porosph_post.regrid), over --window or "
+                        "the case's probes.averaging; the averaged folder goes to DIR/averaged "
+                        "(default DIR: OUT/post_regrid)")
     p.add_argument("--bridge-gap", type=float, default=BRIDGE_GAP_OVER_H, metavar="G",
                    help="join reversed near-bed stretches whose positive gap is at most G block "
                         f"heights into one back vortex (default {BRIDGE_GAP_OVER_H:g})")
@@ -1042,15 +1056,19 @@ def main(argv=None):
     if a.window is not None and not (a.window[0] < a.window[1]):
         p.error(f"--window needs T0 < T1, got {a.window[0]:g} {a.window[1]:g}")
     try:
+        spec = None
+        if a.regrid is not None:
+            spec = regrid.GridSpec(lo=tuple(a.regrid[0:2]), hi=tuple(a.regrid[2:4]), spacing=a.regrid[4])
         if a.convergence:
             if a.out is None:
                 p.error("--convergence needs --out")
             dirs, ref = a.out_dirs, a.reference
-            if a.window is not None:
+            if a.window is not None or spec is not None:
                 dirs = []
                 for k, d in enumerate(a.out_dirs):
                     w = a.out / f"averaged_{k}_{Path(d).resolve().name}"
-                    window.rewindow(d, a.window[0], a.window[1], w)
+                    t0, t1 = a.window if a.window is not None else run_window(d)
+                    window.rewindow(d, t0, t1, w, spec)
                     if ref is not None and Path(ref).resolve() == Path(d).resolve():
                         ref = w
                     dirs.append(w)
@@ -1063,12 +1081,15 @@ def main(argv=None):
             p.error("--out takes one output folder")
         for d in a.out_dirs:
             dest, src = a.out, d
-            if a.window is not None:
-                dest = a.out or Path(d) / f"post_{a.window[0]:g}-{a.window[1]:g}"
+            if a.window is not None or spec is not None:
+                t0, t1 = a.window if a.window is not None else run_window(d)
+                name = f"post_{t0:g}-{t1:g}" if spec is None else "post_regrid"
+                dest = a.out or Path(d) / name
                 src = Path(dest) / "averaged"
-                info = window.rewindow(d, a.window[0], a.window[1], src)
-                print(f"post_flume: {d}: means over {a.window[0]:g}-{a.window[1]:g} s from "
-                      f"{len(info['grid_snapshots'])} grid snapshots and "
+                info = window.rewindow(d, t0, t1, src, spec)
+                what = "grid snapshots" if spec is None else "particle snapshots sampled on the --regrid grid"
+                print(f"post_flume: {d}: means over {t0:g}-{t1:g} s from "
+                      f"{len(info['grid_snapshots'])} {what} and "
                       f"{max(info['section_samples'].values(), default=0)} probe samples -> {src}")
             m = postprocess(src, dest, a.block, a.bridge_gap)
             bv = m["back_vortex"]

@@ -87,6 +87,38 @@ def read_vti(path):
     return grid
 
 
+def write_vti(path, grid):
+    """Write a Grid as porosph writes its snapshots (raw appended, UInt64 headers, Float64; the
+    field data TIME), so that read_vti and ParaView read it back."""
+    nx, ny = len(grid.x), len(grid.y)
+    blob = bytearray()
+
+    def append(values):
+        offset = len(blob)
+        a = np.ascontiguousarray(values, dtype="<f8").ravel()
+        blob.extend(np.uint64(a.nbytes).astype("<u8").tobytes())
+        blob.extend(a.tobytes())
+        return offset
+
+    xml = ('<?xml version="1.0"?>\n<VTKFile type="ImageData" version="1.0" byte_order="LittleEndian" '
+           'header_type="UInt64">\n'
+           f'<ImageData WholeExtent="0 {nx - 1} 0 {ny - 1} 0 0" Origin="{float(grid.x[0])!r} {float(grid.y[0])!r} 0" '
+           f'Spacing="{grid.spacing!r} {grid.spacing!r} 1">\n<FieldData>\n'
+           f'<DataArray type="Float64" Name="TIME" NumberOfTuples="1" format="appended" '
+           f'offset="{append([float(grid.time)])}"/>\n</FieldData>\n'
+           f'<Piece Extent="0 {nx - 1} 0 {ny - 1} 0 0">\n<PointData>\n')
+    for name, values in grid.fields.items():
+        comps = 1 if values.ndim == 2 else values.shape[2]
+        xml += (f'<DataArray type="Float64" Name="{name}" NumberOfComponents="{comps}" '
+                f'format="appended" offset="{append(values)}"/>\n')
+    xml += '</PointData>\n<CellData>\n</CellData>\n</Piece>\n</ImageData>\n<AppendedData encoding="raw">\n_'
+    data = xml.encode("ascii") + bytes(blob) + b"\n</AppendedData>\n</VTKFile>\n"
+    path = Path(path)
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_bytes(data)
+    tmp.replace(path)
+
+
 def read_pvd(pvd_path):
     """[(time, path)] of a .pvd collection, by time."""
     pvd_path = Path(pvd_path)

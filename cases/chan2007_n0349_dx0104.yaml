@@ -71,10 +71,12 @@ output:
   directory: output/chan2007_n0349_dx0104
   interval: 1.0
   checkpoint_interval: 10
-  # U, V, vorticity, p and n on a grid around the block at every output time, and their
-  # means over probes.averaging: the fields and back-vortex metrics of tools/post_flume.py
-  # (docs/post-processing.md); the same grid at every dx, for the convergence comparison.
-  grid: {min: [2.5, 0.005], max: [3.6, 0.215], spacing: 0.01}
+  # U, V, vorticity, p and n on a grid from 5.5 H before the block to the damping zone (33 H
+  # behind it) at every output time, and their means over probes.averaging: the fields and
+  # back-vortex metrics of tools/post_flume.py (docs/post-processing.md); the same grid at every
+  # dx, for the convergence comparison. Until 2026-12-14 it ended at x = 3.6 m, 7.1 H behind the
+  # block, shorter than the back vortex (runs of that grid: post_flume.py --regrid).
+  grid: {min: [2.5, 0.005], max: [5.5, 0.215], spacing: 0.01}
 probes:
   interval: 0.1
   averaging: {start: 20, end: 100}

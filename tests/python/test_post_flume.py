@@ -418,6 +418,24 @@ class ShearLayerOfATanhProfile(unittest.TestCase):
         self.assertAlmostEqual(sl.rate_mixing_layer, flume.MIXING_LAYER_RATE * lam, delta=1e-6)
 
 
+class FieldFigureView(unittest.TestCase):
+    """The field figures show 5 H before to 15 H behind the block, or the whole back vortex."""
+
+    def test_view_follows_the_back_vortex(self):
+        g = gridio.Grid(x=np.round(np.arange(0.0, 10.0 + 1e-9, 0.1), 10), y=np.array([0.05, 0.15]))
+        block = flume.Block(x0=1.0, x1=1.5, y_bed=0.0, y_top=0.1, porosity=0.5)  # H = 0.1 m
+        self.assertEqual(flume.view_window(g, block), (0.5, 3.0))
+        short = flume.BackVortex(length=0.8, reattached=True, x_reattachment=2.3, centres=[(1.9, 0.05, -1.0)])
+        self.assertEqual(flume.view_window(g, block, short), (0.5, 3.0))
+        long = flume.BackVortex(length=4.0, reattached=True, x_reattachment=5.5,
+                                centres=[(3.0, 0.05, -1.0), (5.8, 0.05, -0.2)])
+        lo, hi = flume.view_window(g, block, long)
+        self.assertEqual(lo, 0.5)
+        self.assertAlmostEqual(hi, 6.0, delta=1e-12)  # the last centre + 2 H, past x_r + 2 H
+        open_end = flume.BackVortex(length=8.5, reattached=False, x_reattachment=10.0)
+        self.assertEqual(flume.view_window(g, block, open_end), (0.5, 10.0))
+
+
 class PostFlumeConvergence(unittest.TestCase):
     def test_norms_of_scaled_profiles(self):
         tmp = Path(tempfile.mkdtemp(prefix="post_flume_conv_"))

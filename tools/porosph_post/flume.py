@@ -172,8 +172,9 @@ def load_run(out_dir, block_index=0):
         end_time = float(summary.get("simulated_time", math.nan))
     except (OSError, ValueError):
         pass
-    # A run that stopped (or was stopped) before the window's end averaged up to where it got.
-    if math.isfinite(end_time) and end_time < averaging[1]:
+    # A run that stopped (or was stopped) before the window's end averaged up to where it got;
+    # a --window folder's means cover its whole window (its samples were checked to reach it).
+    if math.isfinite(end_time) and end_time < averaging[1] and not (out_dir / "window.json").is_file():
         averaging = (averaging[0], max(averaging[0], end_time))
     return Run(out_dir=out_dir, name=str(case.get("name", out_dir.name)),
                dx=float(case["numerics"]["dx"]), block=block_of(case, block_index),
@@ -569,16 +570,25 @@ def _draw_block(ax, block, **kw):
                            edgecolor=kw.get("color", "k"), linewidth=1.2, linestyle="-"))
 
 
-def view_window(g, block):
-    """x range shown in field plots: 5 H upstream to 15 H downstream of the block (clipped)."""
+def view_window(g, block, bv=None):
+    """x range shown in field plots: 5 H upstream to 15 H downstream of the block, or farther to
+    show the whole back vortex (2 H past its reattachment, every vortex centre; to the grid's end
+    if it does not reattach on the grid), clipped to the grid."""
     H = block.height
-    return max(g.x[0], block.x0 - 5 * H), min(g.x[-1], block.x1 + 15 * H)
+    xb = block.x1 + 15 * H
+    if bv is not None and bv.found:
+        if bv.reattached and math.isfinite(bv.x_reattachment):
+            xb = max(xb, bv.x_reattachment + 2 * H)
+        else:
+            xb = g.x[-1]
+        xb = max([xb] + [c[0] + 2 * H for c in bv.centres])
+    return max(g.x[0], block.x0 - 5 * H), min(g.x[-1], xb)
 
 
 def _field_figure(g, ufield, vfield, block, title, path, bv=None, psi=None, label="U [m/s]",
-                  cmap="jet", symmetric=False, colour=None):
+                  cmap="jet", symmetric=False, colour=None, view=None):
     plt = _plt()
-    xa, xb = view_window(g, block)
+    xa, xb = view if view is not None else view_window(g, block, bv)
     cols = (g.x >= xa - 1e-12) & (g.x <= xb + 1e-12)
     x, y = g.x[cols], g.y
     c = (g[colour] if colour else g[ufield])[:, cols]
@@ -747,8 +757,9 @@ def postprocess(out_dir, dest=None, block_index=0, bridge_gap=BRIDGE_GAP_OVER_H)
 
     # figures
     if run.last is not None:
+        view = view_window(run.mean, b, bv) if run.mean is not None else None
         _field_figure(run.last, "U", "V", b, f"{run.name}: velocity at t = {run.last.time:g} s",
-                      dest / "field_last.png")
+                      dest / "field_last.png", view=view)
     else:
         _placeholder(dest / "field_last.png", "no grid snapshot in this run")
     if run.mean is not None:

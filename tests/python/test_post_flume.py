@@ -33,7 +33,7 @@ sys.path.insert(0, str(REPO_ROOT / "tools"))
 
 import numpy as np  # noqa: E402
 
-from porosph_post import flume, grid as gridio, tables  # noqa: E402
+from porosph_post import dissipation, flume, grid as gridio, tables  # noqa: E402
 
 X0, X1, H = 1.0, 1.5, 0.5
 C, B, L = 0.5, 0.4, 1.0
@@ -434,6 +434,61 @@ class FieldFigureView(unittest.TestCase):
         self.assertAlmostEqual(hi, 6.0, delta=1e-12)  # the last centre + 2 H, past x_r + 2 H
         open_end = flume.BackVortex(length=8.5, reattached=False, x_reattachment=10.0)
         self.assertEqual(flume.view_window(g, block, open_end), (0.5, 10.0))
+
+
+class DragWork(unittest.TestCase):
+    """porosph_post.dissipation against hand-computed values."""
+
+    ZONE = {"box": {"min": [1.0, -0.1], "max": [2.0, 0.5]}, "porosity": 0.4, "closure": "wu2020", "d50": 0.02}
+
+    def test_closures(self):
+        n, kp, cf = dissipation.zone_coefficients(self.ZONE)
+        kp_hand = 1.643e-7 * 2.0 ** 1.57 * 0.4 ** 3 / 0.6 ** 2
+        self.assertEqual(n, 0.4)
+        self.assertAlmostEqual(kp / kp_hand, 1.0, delta=1e-14)
+        self.assertAlmostEqual(cf, 100 * (0.02 * math.sqrt(0.4 / kp_hand)) ** -1.5, delta=1e-12)
+        _, kp_e, cf_e = dissipation.zone_coefficients(
+            {"porosity": 0.4, "closure": "engelund", "d50": 0.02, "alpha": 1000, "beta": 1.1})
+        # olaFlow's convention: nu / Kp = alpha (1-n)^2 nu / (n^3 d50^2), Cf / sqrt(Kp) = beta (1-n) / (n^3 d50)
+        self.assertAlmostEqual(1 / kp_e, 1000 * 0.36 / (0.064 * 4e-4), delta=1e-9 / kp_e)
+        self.assertAlmostEqual(cf_e / math.sqrt(kp_e), 1.1 * 0.6 / (0.064 * 0.02), delta=1e-9)
+        self.assertEqual(dissipation.zone_coefficients({"porosity": 0.3, "closure": "direct", "kp": 1e-8, "cf": 0.5}),
+                         (0.3, 1e-8, 0.5))
+        with self.assertRaises(ValueError):
+            dissipation.zone_coefficients({"porosity": 0.3, "closure": "wu2020"})  # no d50
+
+    def test_porosity_field_of_a_box(self):
+        hw = 0.05
+        X = np.array([1.5, 1.0, 0.95, 0.975, 1.025, 1.5, 2.5, 0.97])
+        Y = np.array([0.2, 0.2, 0.2, 0.2, 0.2, 0.55, 0.2, 0.52])
+        n = dissipation.box_porosity(self.ZONE, X, Y, hw)
+        # inside; on the face (t = 1/2); at the layer's outer edge; a quarter in; a quarter out;
+        # on the top's outer edge; far out; outside the corner at d = hypot(0.03, 0.02)
+        d_corner = math.hypot(0.03, 0.02)
+        t = [1.0, 0.5, 0.0, 0.25, 0.75, 0.0, 0.0, (hw - d_corner) / (2 * hw)]
+        np.testing.assert_allclose(n, 1.0 - 0.6 * np.array(t), rtol=0, atol=1e-12)
+        with self.assertRaises(ValueError):
+            dissipation.box_porosity({"polygon": [[0, 0], [1, 0], [0, 1]], "porosity": 0.4}, X, Y, hw)
+
+    def test_work_of_particles_and_of_a_mean_field(self):
+        nu, kp, cf, mass = 1e-6, 2e-8, 0.4, 0.1
+        v = np.array([[0.03, 0.04], [0.0, -0.1], [0.2, 0.0], [1.0, 1.0]])
+        n = np.array([0.4, 0.7, 0.4, 1.0])
+        zone = np.array([0, 0, 1, -1])  # the third particle is in another zone, the last in clear water
+        d, f = dissipation.snapshot_power(v, n, zone, 0, mass, nu, kp, cf)
+        a = nu * n[:2] / kp
+        b = cf * n[:2] ** 2 / math.sqrt(kp)
+        speed = np.array([0.05, 0.1])
+        self.assertAlmostEqual(d, float(np.sum(mass * a * speed ** 2)), delta=1e-15)
+        self.assertAlmostEqual(f, float(np.sum(mass * b * speed ** 3)), delta=1e-15)
+        g = gridio.Grid(x=np.array([0.0, 0.1]), y=np.array([0.0, 0.1]),
+                        fields={"U_mean": np.array([[0.03, 0.0], [np.nan, 2.0]]),
+                                "V_mean": np.array([[0.04, -0.1], [0.0, 0.0]])})
+        porosity = np.array([[0.4, 0.7], [0.4, 1.0]])  # the wet clear-water node does not count
+        p = dissipation.mean_flow_power(g, porosity, 0.1, 1000.0, nu, kp, cf)
+        hand = sum(1000.0 * nn * (nu * nn / kp * s ** 2 + cf * nn ** 2 / math.sqrt(kp) * s ** 3) * 0.01
+                   for nn, s in ((0.4, 0.05), (0.7, 0.1)))
+        self.assertAlmostEqual(p / hand, 1.0, delta=1e-12)
 
 
 class PostFlumeConvergence(unittest.TestCase):

@@ -31,6 +31,7 @@ over a porous block (n = 0.45) 0.4 m long and 0.12 m high, for 0.3 s. Checked:
 
 import csv
 import json
+import math
 import subprocess
 import sys
 from pathlib import Path
@@ -276,6 +277,41 @@ def check_regrid(porosph, scratch):
         check("particles.pvd" in str(e), f"no particles.pvd: {e}")
 
 
+def check_drag_work(porosph, scratch, out):
+    """The block's drag work in post_flume's metrics: Kp and Cf as `porosph check` prints them,
+    the mean over the window's particle snapshots, per particle by the drag law."""
+    import re
+    import yaml
+    from porosph_post import dissipation
+    from porosph_post.io import read_pvd_entries, read_vtp
+
+    r = subprocess.run([str(porosph), "check", str(scratch / "case.yaml")], capture_output=True, text=True)
+    m = re.search(r"Kp = ([0-9.e+-]+) m\^2, Cf = ([0-9.e+-]+);", r.stdout + r.stderr)
+    check(r.returncode == 0 and m is not None, f"porosph check: no Kp, Cf in {r.stdout!r}")
+    dw = json.loads((out / "post" / "metrics.json").read_text())["drag_work"]
+    for key, printed in (("kp", float(m.group(1))), ("cf", float(m.group(2)))):
+        check(abs(dw[key] / printed - 1) < 5e-4, f"drag work: {key} {dw[key]}, porosph check {printed}")
+    # The window 0.1-0.3 s holds the snapshots at 0.1, 0.2 and 0.3 s; each particle of zone 0
+    # by its own porosity and speed, in a plain loop.
+    case = yaml.safe_load((out / "case.resolved.yaml").read_text())
+    _, kp, cf = dissipation.zone_coefficients(case["porous"][0])
+    mass, nu = 1000.0 * DX * DX, 1e-6
+    totals = []
+    for t, path in [(t, p) for t, p in read_pvd_entries(out / "particles.pvd") if t > 0.05]:
+        d = read_vtp(path)
+        w = 0.0
+        for k in range(len(d["zone"])):
+            if d["zone"][k] != 0 or d["kind"][k] != 0:
+                continue
+            nk, sp = d["porosity"][k], math.hypot(d["velocity"][k][0], d["velocity"][k][1])
+            w += mass * (nu * nk / kp * sp ** 2 + cf * nk ** 2 / math.sqrt(kp) * sp ** 3)
+        totals.append(w)
+    check(dw["snapshots"] == 3 and len(totals) == 3, f"drag work over {dw['snapshots']} snapshots, expected 3")
+    check(abs(dw["total"] / (sum(totals) / 3) - 1) < 1e-12 and dw["total"] > 0,
+          f"drag work {dw['total']} W/m, the loop gives {sum(totals) / 3}")
+    check(0 < dw["mean_flow"] and math.isfinite(dw["mean_flow"]), f"mean-flow drag work {dw['mean_flow']}")
+
+
 def main():
     porosph, scratch = Path(sys.argv[1]), Path(sys.argv[2])
     scratch.mkdir(parents=True, exist_ok=True)
@@ -376,6 +412,7 @@ def main():
     for name in flume.RUN_FIGURES + flume.RUN_TABLES + ("summary.md", "metrics.json"):
         p = out / "post" / name
         check(p.is_file() and p.stat().st_size > 0, f"post-processing did not write {p}")
+    check_drag_work(porosph, scratch, out)
     check_window(porosph, scratch)
     check_regrid(porosph, scratch)
     print(f"post_flume_run: {len(entries)} .vti snapshots read back by VTK; t = 0 field exact; "

@@ -30,6 +30,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from . import dissipation
 from . import grid as gridio
 from . import inflow as inflowio
 from . import regrid
@@ -754,6 +755,7 @@ def postprocess(out_dir, dest=None, block_index=0, bridge_gap=BRIDGE_GAP_OVER_H)
         inf, no_inflow = inflowio.read_inflow(run.out_dir), ""
     except (OSError, inflowio.InflowError) as e:
         inf, no_inflow = None, str(e)
+    dp = drag_work(run, block_index, notes)
 
     # figures
     if run.last is not None:
@@ -844,10 +846,42 @@ def postprocess(out_dir, dest=None, block_index=0, bridge_gap=BRIDGE_GAP_OVER_H)
         "shear_layer": {k: v for k, v in asdict(sl).items() if k != "columns"},
         "sections": [s.name for s in run.sections],
         "inflow": inf.metrics() if inf is not None else None,
+        "drag_work": asdict(dp),
     }
     (dest / "metrics.json").write_text(json.dumps(metrics, indent=2, default=float, allow_nan=True))
-    _write_summary(run, bv, iv_mean, iv_last, tf, sl, inf, notes, dest, bridge_gap * b.height)
+    _write_summary(run, bv, iv_mean, iv_last, tf, sl, inf, notes, dest, bridge_gap * b.height, dp)
     return metrics
+
+
+def drag_work(run, block_index, notes):
+    """dissipation.DragPower of the block from the run's particle snapshots (for a --window / --regrid
+    folder, from the run it was averaged from); a note and nan where there are none."""
+    src = run.out_dir
+    try:
+        src = Path(json.loads((run.out_dir / "window.json").read_text())["run"])
+    except (OSError, ValueError, KeyError):
+        pass
+    try:
+        case = read_case(run.out_dir)
+        out = dissipation.drag_power(src, case, run.averaging[0], run.averaging[1], block_index)
+    except (OSError, ValueError, KeyError, ImportError) as e:
+        notes.append(f"No drag work of the block: {e}.")
+        return dissipation.DragPower()
+    if out.snapshots == 0:
+        notes.append(f"No drag work of the block: no particle snapshot in "
+                     f"{run.averaging[0]:g}-{run.averaging[1]:g} s.")
+    phys = case.get("physics") or {}
+    if run.mean is not None:
+        X, Y = run.mean.mesh()
+        try:
+            n = dissipation.box_porosity(case["porous"][block_index], X, Y, run.dx)
+        except ValueError as e:
+            notes.append(f"No mean-flow drag work: {e}.")
+            return out
+        out.mean_flow = dissipation.mean_flow_power(
+            run.mean, n, run.mean.spacing, float(phys.get("density", 1000.0)),
+            float(phys.get("viscosity", 1e-6)), out.kp, out.cf)
+    return out
 
 
 def _inflow_lines(inf):
@@ -870,7 +904,7 @@ def _inflow_lines(inf):
     ]
 
 
-def _write_summary(run, bv, iv_mean, iv_last, tf, sl, inf, notes, dest, bv_gap):
+def _write_summary(run, bv, iv_mean, iv_last, tf, sl, inf, notes, dest, bv_gap, dp):
     b = run.block
     lines = [
         f"# {run.name}: porous block in a current",
@@ -911,6 +945,13 @@ def _write_summary(run, bv, iv_mean, iv_last, tf, sl, inf, notes, dest, bv_gap):
                 for x, q in tf.sections).rstrip("\n"),
         f"| mean n U / n V over the core ({tf.core_nodes} nodes) | {_fmt(tf.core_nu, 'm/s')} / {_fmt(tf.core_nv, 'm/s')} |",
         f"| largest n speed in the core | {_fmt(tf.core_speed_max, 'm/s')} |",
+        "",
+        f"| drag work of the block, sum of m (a v^2 + b v^3) over its particles (Kp = "
+        f"{_fmt(dp.kp, 'm^2')}, Cf = {_fmt(dp.cf)}) | value |", "|---|---|",
+        f"| mean over {dp.snapshots} particle snapshots ({_fmt(dp.particles)} particles) | "
+        f"{_fmt(dp.total, 'W/m')} (RMS over the snapshots {_fmt(dp.rms, 'W/m')}) |",
+        f"| Darcy / Forchheimer part | {_fmt(dp.darcy, 'W/m')} / {_fmt(dp.forchheimer, 'W/m')} |",
+        f"| the same law on the mean velocity grid (the mean flow's share) | {_fmt(dp.mean_flow, 'W/m')} |",
         "",
         "| shear layer behind the block (mean field) | value |", "|---|---|",
         f"| spreading rate d delta_w / dx over x = {_fmt(sl.fit_range[0])}-{_fmt(sl.fit_range[1])} m | {_fmt(sl.rate)} |",

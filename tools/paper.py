@@ -215,16 +215,17 @@ def write_summary(out_root, present, status, conv_done, end_time):
              "| case | status | dx [m] | block L x H [m] | n | L_r [m] | L_r/H | area [m^2] | "
              "circulation [m^2/s] | psi_min [m^2/s] | max speed in block (mean) [m/s] | in 0-0.2 m/s | "
              "superficial n U in the core [m/s] | shear-layer spreading / mixing layer's | "
-             "inflow: largest 1 s deviation after spin-up, within 2 % from [s] |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "inflow: largest 1 s deviation after spin-up, within 2 % from [s] | "
+             "drag work of the block (of the mean flow) [W/m] |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for case, _ in present:
         m = _metrics(out_root, case)
         if m is None:
-            lines.append(f"| {case} | {status.get(case, '-')} | | | | | | | | | | | | | |")
+            lines.append(f"| {case} | {status.get(case, '-')} | | | | | | | | | | | | | | |")
             continue
         b, bv, iv = m["block"], m["back_vortex"], m["internal_velocity_mean"]
         tf, sl = m.get("through_flow") or {}, m.get("shear_layer") or {}
-        inf = m.get("inflow") or {}
+        inf, dw = m.get("inflow") or {}, m.get("drag_work") or {}
         inflow = (f"{_f(100 * inf['max_deviation'])} %, {_f(inf.get('held_from'))}"
                   if inf.get("max_deviation") is not None else "n/a")
         H = b["y_top"] - b["y_bed"]
@@ -236,7 +237,8 @@ def write_summary(out_root, present, status, conv_done, end_time):
             f"{bound}{_f(bv['length'] / H if bv['length'] is not None else None)} | {_f(bv['area'])} | "
             f"{_f(bv['circulation'])} | {_f(bv['psi_min'])} | {_f(iv['speed_max'])} | "
             f"{'yes' if iv['within_paper_range'] else 'no'} | {_f(tf.get('core_nu'))} | "
-            f"{_f(sl.get('rate'))} / {_f(sl.get('rate_mixing_layer'))} | {inflow} |")
+            f"{_f(sl.get('rate'))} / {_f(sl.get('rate_mixing_layer'))} | {inflow} | "
+            f"{_f(dw.get('total'))} ({_f(dw.get('mean_flow'))}) |")
     lines.append("")
     trend_rows = []
     for name, (members, label) in TRENDS.items():

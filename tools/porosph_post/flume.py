@@ -149,6 +149,24 @@ def read_section_mean(path):
     return {k: np.atleast_1d(np.asarray(data[k], dtype=float)) for k in data.dtype.names}
 
 
+def _averaging(out_dir, case):
+    """((start, end) of the means, status, simulated time) from the case and summary.json."""
+    av = (case.get("probes") or {}).get("averaging")
+    averaging = (float(av["start"]), float(av["end"])) if av else (0.0, float(case["time"]["end"]))
+    status, end_time = "unknown", math.nan
+    try:
+        summary = json.loads((out_dir / "summary.json").read_text())
+        status = str(summary.get("status", "unknown"))
+        end_time = float(summary.get("simulated_time", math.nan))
+    except (OSError, ValueError):
+        pass
+    # A run that stopped (or was stopped) before the window's end averaged up to where it got;
+    # a --window folder's means cover its whole window (its samples were checked to reach it).
+    if math.isfinite(end_time) and end_time < averaging[1] and not (out_dir / "window.json").is_file():
+        averaging = (averaging[0], max(averaging[0], end_time))
+    return averaging, status, end_time
+
+
 def load_run(out_dir, block_index=0):
     out_dir = Path(out_dir)
     case = read_case(out_dir)
@@ -164,19 +182,7 @@ def load_run(out_dir, block_index=0):
             sec.wet = d.get("wet_fraction")
             sections.append(sec)
     sections.sort(key=lambda s: s.x)
-    av = probes.get("averaging")
-    averaging = (float(av["start"]), float(av["end"])) if av else (0.0, float(case["time"]["end"]))
-    status, end_time = "unknown", math.nan
-    try:
-        summary = json.loads((out_dir / "summary.json").read_text())
-        status = str(summary.get("status", "unknown"))
-        end_time = float(summary.get("simulated_time", math.nan))
-    except (OSError, ValueError):
-        pass
-    # A run that stopped (or was stopped) before the window's end averaged up to where it got;
-    # a --window folder's means cover its whole window (its samples were checked to reach it).
-    if math.isfinite(end_time) and end_time < averaging[1] and not (out_dir / "window.json").is_file():
-        averaging = (averaging[0], max(averaging[0], end_time))
+    averaging, status, end_time = _averaging(out_dir, case)
     return Run(out_dir=out_dir, name=str(case.get("name", out_dir.name)),
                dx=float(case["numerics"]["dx"]), block=block_of(case, block_index),
                sections=sections, averaging=averaging, mean=gridio.read_mean(out_dir),
@@ -1078,8 +1084,7 @@ def convergence(out_dirs, dest, reference=None, block_index=0, bridge_gap=BRIDGE
 
 def run_window(out_dir):
     """The case's probes.averaging window, cut at the time the run reached (as load_run does)."""
-    run = load_run(out_dir)
-    return run.averaging
+    return _averaging(Path(out_dir), read_case(Path(out_dir)))[0]
 
 
 def main(argv=None):

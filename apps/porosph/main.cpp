@@ -66,12 +66,19 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   auto* overwrite_flag =
       run_cmd->add_flag("--overwrite", opt.overwrite, "replace an existing porosph output directory");
+  auto* resume_opt =
+      run_cmd
+          ->add_option("--resume", opt.resume_dir,
+                       "continue the run in this output directory from its last valid "
+                       "checkpoint, appending to its series (with --end-time: extend it)")
+          ->excludes(out_opt)
+          ->excludes(overwrite_flag);
   run_cmd
-      ->add_option("--resume", opt.resume_dir,
-                   "continue the run in this output directory from its last valid checkpoint, "
-                   "appending to its series (with --end-time: extend it)")
-      ->excludes(out_opt)
-      ->excludes(overwrite_flag);
+      ->add_option("--start-from", opt.start_from,
+                   "start a new run (in --out or the case's output directory) from the last "
+                   "valid checkpoint of the run in this output directory, at its time: the case "
+                   "may change its physics, numerics, probes and output, not its particles")
+      ->excludes(resume_opt);
   run_cmd->add_flag("--quiet", opt.quiet, "no progress display");
 
   auto* check_cmd = app.add_subcommand("check", "validate a case and print its particle counts");

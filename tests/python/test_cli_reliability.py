@@ -7,6 +7,7 @@ Usage (as ctest runs it): test_cli_reliability.py <porosph-binary> <scratch-dir>
 Exits 0 on success, 1 with the failed check's message.
 """
 
+import csv
 import json
 import pathlib
 import re
@@ -207,6 +208,34 @@ def test_resume_refusals(cli):
     return "resume refuses another case, --overwrite, corrupt checkpoints (exit 2)"
 
 
+def test_start_from_another_run(cli):
+    """`--start-from DIR` starts a new folder from another run's last checkpoint: with another
+    viscosity it runs (exit 0) and its series starts after the source's last step; a case with
+    other particles is refused (exit 2) and writes nothing."""
+    case = cli.case("tank", TANK)
+    source = cli.scratch / "start_source"
+    cli.expect(0, [], case, "--out", source, "--end-time", "0.002")
+    steps = json.loads((source / "summary.json").read_text())["steps"]
+    viscous = cli.case("viscous", TANK.replace("viscosity: 1.0e-6", "viscosity: 1.0e-3"))
+    branch = cli.scratch / "start_branch"
+    cli.expect(0, [], viscous, "--start-from", source, "--out", branch)
+    summary = json.loads((branch / "summary.json").read_text())
+    check(summary["started_from"]["time"] == 0.002 and summary["simulated_time"] == 0.004,
+          f"started run's summary: {summary}")
+    with open(branch / "timeseries.csv") as f:
+        rows = list(csv.DictReader(f))
+    check(int(rows[0]["step"]) == steps + 1 and int(rows[-1]["step"]) == summary["steps"],
+          f"started run's series holds steps {rows[0]['step']}-{rows[-1]['step']}, the source "
+          f"ended at step {steps}")
+    coarse = cli.case("coarse", TANK.replace("dx: 0.01", "dx: 0.0125"))
+    cli.expect(2, [r"the state has \d+ particles"], coarse, "--start-from", source, "--out",
+               cli.scratch / "start_refused")
+    check(not (cli.scratch / "start_refused").exists(), "a refused start wrote its folder")
+    cli.expect(2, [r"excludes"], case, "--start-from", source, "--resume", branch)
+    return (f"--start-from: a viscous branch from t = 0.002 s starts its series at step "
+            f"{steps + 1}; other particles are refused (exit 2)")
+
+
 def test_check_prints_zone_resistance(cli):
     """`porosph check` prints each zone's resistance per unit superficial velocity: for the
     engelund closure nu/Kp = alpha (1-n)^2 nu / (n^3 d50^2), Cf/sqrt(Kp) = beta (1-n) / (n^3 d50)
@@ -251,7 +280,7 @@ def main(argv):
     cli = Cli(pathlib.Path(argv[1]).resolve(), scratch)
     lines = [t(cli) for t in (test_existing_output_is_not_overwritten, test_unwritable_output,
                               test_instabilities, test_sigint_then_resume, test_resume_refusals,
-                              test_check_prints_zone_resistance)]
+                              test_start_from_another_run, test_check_prints_zone_resistance)]
     print("cli_reliability: OK\n" + "\n".join(lines))
     return 0
 

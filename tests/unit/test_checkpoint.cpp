@@ -234,6 +234,182 @@ TEST_F(Checkpoints, ResumeRefusesAnotherCaseAndCorruptCheckpoints) {
   EXPECT_THROW(run_case(spec, resume_run(root / "nothing_here", 0.02)), InputError);
 }
 
+/// Options of a new run into `out`, started from the run in `source`, to `end`.
+RunOptions start_run(const fs::path& out, const fs::path& source, Real end) {
+  RunOptions o = test::quiet_run(out);
+  o.start_from = source;
+  o.end_time = end;
+  return o;
+}
+
+/// kTank's text with `from` replaced by `to` (which must occur).
+std::string tank_with(const std::string& from, const std::string& to) {
+  std::string text = kTank;
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+// A run started from another run's checkpoint with the same case is that run continued: its
+// state at the end is the straight run's, bit for bit (one thread), and its own folder starts at
+// the checkpoint's time and step.
+TEST_F(Checkpoints, StartFromAnotherRunContinuesItsState) {
+  const CaseSpec spec = test::case_from_yaml(kTank);
+  const fs::path root = scratch("start_from");
+  const RunResult straight = run_case(spec, test::quiet_run(root / "straight"));
+  RunOptions half = test::quiet_run(root / "first");
+  half.end_time = 0.01;
+  const RunResult first = run_case(spec, half);
+  const RunResult second = run_case(spec, start_run(root / "second", root / "first", 0.02));
+  EXPECT_EQ(second.steps, straight.steps);
+  const Checkpoint a = read_checkpoint(root / "straight" / kCheckpointFile);
+  const Checkpoint b = read_checkpoint(root / "second" / kCheckpointFile);
+  EXPECT_TRUE(same_bits(a.time, b.time));
+  expect_same_state(a.particles, b.particles);
+  // The new folder's series begins after the source's last step, its snapshots at its time.
+  const auto rows = test::read_csv((root / "second" / "timeseries.csv").string());
+  ASSERT_EQ(rows.size(), static_cast<std::size_t>(straight.steps - first.steps));
+  EXPECT_EQ(rows.front()[2], static_cast<double>(first.steps + 1));
+  const std::string pvd = test::read_file(root / "second" / "particles.pvd");
+  EXPECT_NE(pvd.find("timestep=\"0.01\""), std::string::npos) << pvd;
+  EXPECT_EQ(pvd.find("timestep=\"0\""), std::string::npos) << pvd;
+  const std::string summary = test::read_file(root / "second" / "summary.json");
+  EXPECT_NE(summary.find("\"started_from\""), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"time\": 0.01}"), std::string::npos) << summary;
+  // The source is not touched.
+  EXPECT_EQ(read_checkpoint(root / "first" / kCheckpointFile).steps, first.steps);
+  // The new run can itself be resumed (its checkpoints carry its own case).
+  const RunResult extended = run_case(spec, resume_run(root / "second", 0.025));
+  EXPECT_EQ(test::read_csv((root / "second" / "timeseries.csv").string()).size(),
+            static_cast<std::size_t>(extended.steps - first.steps));
+  EXPECT_NE(test::read_file(root / "second" / "summary.json").find("\"time\": 0.01}"),
+            std::string::npos);
+}
+
+// The new case's physics is the one that runs: with another viscosity the state is not the
+// straight run's, and it is what a Simulation of the new case restored from the saved state
+// and stepped as often gives.
+TEST_F(Checkpoints, StartFromRunsTheNewCasesPhysics) {
+  const CaseSpec spec = test::case_from_yaml(kTank);
+  const CaseSpec viscous = test::case_from_yaml(tank_with("viscosity: 1.0e-6", "viscosity: 0.05"));
+  const fs::path root = scratch("start_from_physics");
+  RunOptions half = test::quiet_run(root / "first");
+  half.end_time = 0.01;
+  run_case(spec, half);
+  const RunResult same = run_case(spec, start_run(root / "same", root / "first", 0.02));
+  const RunResult other = run_case(viscous, start_run(root / "other", root / "first", 0.02));
+  const Checkpoint c_same = read_checkpoint(root / "same" / kCheckpointFile);
+  const Checkpoint c_other = read_checkpoint(root / "other" / kCheckpointFile);
+  Real largest = 0;
+  std::map<std::int64_t, std::size_t> slot;
+  for (std::size_t j = 0; j < c_same.particles.size(); ++j) slot[c_same.particles.id[j]] = j;
+  for (std::size_t i = 0; i < c_other.particles.size(); ++i)
+    largest = std::max(largest, norm(c_other.particles.u[i] -
+                                     c_same.particles.u[slot[c_other.particles.id[i]]]));
+  EXPECT_GT(largest, 1e-4) << "the viscosity of the new case had no effect";
+
+  // The oracle steps as the runner does: each step cut at the next output time (every 0.005 s),
+  // the solver's kept state renewed there (the checkpoint at 0.015 s is at one of them).
+  Checkpoint saved = read_checkpoint(root / "first" / kCheckpointFile);
+  Simulation oracle(viscous);
+  oracle.restore(std::move(saved.particles), saved.time, saved.steps, saved.max_accel);
+  Real next_out = 0.015;
+  while (oracle.time() < 0.02 - 1e-12) {
+    oracle.step(next_out - oracle.time());
+    if (oracle.time() >= next_out - 1e-12) {
+      oracle.solver().reset_solver_state();
+      next_out += 0.005;
+    }
+  }
+  EXPECT_EQ(oracle.steps(), other.steps);
+  EXPECT_GT(other.steps, same.steps);  // the viscous time step limit is in force
+  expect_same_state(oracle.particles(), c_other.particles);
+}
+
+// A case that builds other particles, the output folder itself, a state at or past the end, and
+// a folder with no checkpoint are refused with what is wrong, before anything is written.
+TEST_F(Checkpoints, StartFromRefusesOtherParticlesAndWritesNothing) {
+  const CaseSpec spec = test::case_from_yaml(kTank);
+  const fs::path root = scratch("start_from_refuse");
+  RunOptions half = test::quiet_run(root / "first");
+  half.end_time = 0.01;
+  run_case(spec, half);
+  auto refused = [&](const CaseSpec& c, const RunOptions& o, const std::string& why) {
+    try {
+      run_case(c, o);
+      ADD_FAILURE() << "started, expected: " << why;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
+  };
+  // Another dx: other particle counts.
+  refused(test::case_from_yaml(tank_with("dx: 0.01", "dx: 0.0125")),
+          start_run(root / "dx", root / "first", 0.02), "the state has");
+  // The same counts, tank and water moved 1 cm along x: other walls.
+  std::string moved = tank_with("box: {min: [0, 0], max: [0.1, 0.05]}",
+                                "box: {min: [0.01, 0], max: [0.11, 0.05]}");
+  moved.replace(moved.find("tank: {min: [0, 0], max: [0.1, 0.1]"), 35,
+                "tank: {min: [0.01, 0], max: [0.11, 0.1]");
+  refused(test::case_from_yaml(moved), start_run(root / "walls", root / "first", 0.02),
+          "wall particle id");
+  // Another density: other masses.
+  refused(test::case_from_yaml(tank_with("density: 1000", "density: 1025")),
+          start_run(root / "mass", root / "first", 0.02), "has mass");
+  refused(spec, start_run(root / "late", root / "first", 0.01), "not before the end time");
+  refused(spec, start_run(root / "none", root / "nowhere", 0.02), "not a porosph output folder");
+  RunOptions self = start_run(root / "first", root / "first", 0.02);
+  self.overwrite = true;
+  refused(spec, self, "is the output folder");
+  for (const char* d : {"dx", "walls", "mass", "late", "none"})
+    EXPECT_FALSE(fs::exists(root / d)) << d;
+  EXPECT_EQ(read_checkpoint(root / "first" / kCheckpointFile).time, 0.01);
+  fs::remove(root / "first" / kCheckpointFile);
+  fs::remove(root / "first" / kPreviousCheckpointFile);
+  refused(spec, start_run(root / "gone", root / "first", 0.02), "holds no checkpoint");
+  RunOptions both = start_run(root / "both", root / "first", 0.02);
+  both.resume_dir = root / "first";
+  both.out_dir.clear();
+  refused(spec, both, "exclude each other");
+}
+
+// A run started from another's state with another drive_time T keeps the integral term of the
+// discharge drive, int(e dt) / T^2: the integral is scaled by (T_new / T_old)^2, then takes the
+// first step's error e dt.
+TEST_F(Checkpoints, StartFromKeepsTheDrivesIntegralForceAcrossAnotherDriveTime) {
+  const std::string flume = R"(
+name: drive_restart
+domain: {min: [0, -0.03], max: [0.3, 0.1], periodic: [true, false]}
+physics: {gravity: [0, -9.81], density: 1000, viscosity: 1.0e-6}
+numerics: {dx: 0.01, dt_max: 0.005}
+fluid:
+  - box: {min: [0, 0], max: [0.3, 0.05]}
+    initial_velocity: {type: uniform, value: [0.05, 0]}
+walls:
+  - tank: {min: [0, 0], max: [0.3, 0.1], sides: [bottom]}
+flow:
+  damping_zone: {x_min: 0.2, x_max: 0.3, velocity: 0.1, tau: 0.1, drive_time: DRIVE}
+output: {directory: out, interval: 0.01}
+time: {end: 0.02}
+)";
+  auto with_drive = [&](const std::string& t) {
+    std::string text = flume;
+    return test::case_from_yaml(text.replace(text.find("DRIVE"), 5, t));
+  };
+  const fs::path root = scratch("start_from_drive");
+  run_case(with_drive("1.0"), test::quiet_run(root / "first"));
+  const Checkpoint before = read_checkpoint(root / "first" / kCheckpointFile);
+  ASSERT_GT(std::abs(before.drive_integral), 1e-6);
+  const RunResult r =
+      run_case(with_drive("2.0"), start_run(root / "second", root / "first", 0.0201));
+  ASSERT_EQ(r.steps, before.steps + 1);
+  const Checkpoint after = read_checkpoint(root / "second" / kCheckpointFile);
+  const auto rows = test::read_csv((root / "second" / "timeseries.csv").string());
+  ASSERT_EQ(rows.size(), 1u);
+  const Real dt = rows[0][1];
+  const Real inflow_u = rows[0][11];
+  EXPECT_NEAR(after.drive_integral, 4.0 * before.drive_integral + (0.1 - inflow_u) * dt, 1e-12);
+}
+
 // A run resumed at t = 40 of 100 that took 60 s of wall time to reach t = 50 has 50 s of
 // simulated time left at 6 s per simulated second: 300 s, not the 60 (1 - 0.5) / 0.5 = 60 s a
 // rate over the whole 0-50 s would give.

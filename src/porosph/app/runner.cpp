@@ -10,6 +10,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <fstream>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -171,8 +172,11 @@ void save_checkpoint(const fs::path& dir, const Checkpoint& c) {
 
 /// The newest valid checkpoint of this case in `dir` (the previous one if the newest is corrupt).
 /// Throws InputError naming every file tried and why it was rejected.
-Checkpoint load_last_checkpoint(const fs::path& dir, std::uint64_t fingerprint,
+/// With no fingerprint (a new run started from another run's state, RunOptions::start_from), a
+/// checkpoint of any case is taken; Simulation::start_from checks that its particles fit.
+Checkpoint load_last_checkpoint(const fs::path& dir, std::optional<std::uint64_t> fingerprint,
                                 const std::string& case_name) {
+  const char* what = fingerprint ? "resume" : "start from the run in";
   std::vector<std::string> problems;
   for (const char* name : {kCheckpointFile, kPreviousCheckpointFile}) {
     const fs::path f = dir / name;
@@ -180,7 +184,7 @@ Checkpoint load_last_checkpoint(const fs::path& dir, std::uint64_t fingerprint,
     if (!fs::exists(f, ec)) continue;
     try {
       Checkpoint c = read_checkpoint(f);
-      if (c.case_fingerprint != fingerprint) {
+      if (fingerprint && c.case_fingerprint != *fingerprint) {
         problems.push_back(fmt::format(
             "'{}' was written by a different case than '{}' (only time.end, output.directory "
             "and output.checkpoint_interval may change; the run's own case is '{}')",
@@ -192,18 +196,89 @@ Checkpoint load_last_checkpoint(const fs::path& dir, std::uint64_t fingerprint,
                      problems.front().c_str(), f.string().c_str());
         fs::remove(dir / kCheckpointFile, ec);  // keep the good one as the fallback from now on
       }
-      log_info("resuming from '{}' at t = {:.9g} s, step {}", f.string(), c.time, c.steps);
+      log_info("{} '{}' at t = {:.9g} s, step {}", fingerprint ? "resuming from" : "starting from",
+               f.string(), c.time, c.steps);
       return c;
     } catch (const IoError& e) {
       problems.emplace_back(e.what());
     }
   }
   if (problems.empty())
-    throw InputError(fmt::format("cannot resume: '{}' holds no checkpoint ({})", dir.string(),
-                                 kCheckpointFile));
+    throw InputError(fmt::format("cannot {} '{}': it holds no checkpoint ({})", what,
+                                 dir.string(), kCheckpointFile));
   std::string all;
   for (const auto& p : problems) all += "\n  " + p;
-  throw InputError(fmt::format("cannot resume from '{}': no valid checkpoint:{}", dir.string(), all));
+  throw InputError(
+      fmt::format("cannot {} '{}': no valid checkpoint:{}", what, dir.string(), all));
+}
+
+/// The step of the first row of a run's timeseries.csv (column "step"): 1, unless the run was
+/// started from another run's state; 1 also when there is no row yet.
+std::int64_t first_series_step(const fs::path& file) {
+  std::ifstream in(file);
+  std::string header, row;
+  if (!std::getline(in, header) || !std::getline(in, row) || row.empty()) return 1;
+  std::size_t at = 0;
+  for (int comma = 0; comma < 2; ++comma) {
+    at = row.find(',', at);
+    if (at == std::string::npos) return 1;
+    ++at;
+  }
+  try {
+    return std::max<std::int64_t>(1, std::stoll(row.substr(at)));
+  } catch (const std::exception&) {
+    throw IoError(fmt::format("cannot resume: the first row of '{}' has no step number in its "
+                              "third column",
+                              file.string()));
+  }
+}
+
+/// The "started_from" line of a run's summary.json (with its newline), or "" (a run not started
+/// from another's state, or no summary): a resume keeps it.
+std::string started_from_line(const fs::path& summary) {
+  std::ifstream in(summary);
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("  \"started_from\": ", 0) == 0) return line + "\n";
+  return {};
+}
+
+/// `text` as the inside of a JSON string.
+std::string json_escape(const std::string& text) {
+  std::string out;
+  for (const char ch : text) {
+    if (ch == '"' || ch == '\\') {
+      out += '\\';
+      out += ch;
+    } else if (static_cast<unsigned char>(ch) < 0x20) {
+      out += fmt::format("\\u{:04x}", static_cast<unsigned>(ch));
+    } else {
+      out += ch;
+    }
+  }
+  return out;
+}
+
+/// The discharge drive's state for a run started from another run's checkpoint: the integral
+/// term's force int(e dt) / T^2 is kept across a change of drive_time T (the integral is scaled
+/// by (T_new / T_old)^2), so the current does not feel a jump of the mean force. Without a
+/// drive in either case the state is carried as saved (it is not read without one).
+DischargeDrive carried_drive(const fs::path& source_dir, const CaseSpec& spec, DischargeDrive d) {
+  if (!spec.flow.damping_zone || !(spec.flow.damping_zone->drive_time > 0)) return d;
+  CaseSpec source;
+  try {
+    source = load_case(source_dir / "case.resolved.yaml");
+  } catch (const Error& e) {
+    throw InputError(fmt::format("cannot start from '{}': its case.resolved.yaml cannot be read "
+                                 "by this build (needed for its drive_time): {}",
+                                 source_dir.string(), e.what()));
+  }
+  if (!source.flow.damping_zone || !(source.flow.damping_zone->drive_time > 0)) {
+    return {};  // the source had no drive: the new one starts from rest
+  }
+  const Real ratio = spec.flow.damping_zone->drive_time / source.flow.damping_zone->drive_time;
+  d.integral *= ratio * ratio;
+  return d;
 }
 
 const std::vector<std::string> kSeriesColumns{
@@ -280,7 +355,7 @@ struct InflowStats {
 
 void write_summary(const fs::path& file, const Simulation& sim, const RunResult& r,
                    double ppe_iterations_total, const std::string& status,
-                   const std::string& inflow_json = "") {
+                   const std::string& extra_json = "") {
   const auto& ps = sim.particles();
   const auto& tm = sim.solver().timers();
   std::string phases;
@@ -296,7 +371,7 @@ void write_summary(const fs::path& file, const Simulation& sim, const RunResult&
       "  \"mean_ppe_iterations\": {:.2f},\n{}  \"phase_seconds\": {{\n{}\n  }}\n}}\n",
       kVersion, sim.spec().name, status, r.end_time, r.steps, r.wall_seconds,
       omp_get_max_threads(), ps.count(ParticleKind::fluid), ps.count(ParticleKind::wall), mean_it,
-      inflow_json, phases);
+      extra_json, phases);
   write_file_atomic(file, json);
 }
 
@@ -305,7 +380,9 @@ void write_summary(const fs::path& file, const Simulation& sim, const RunResult&
 RunResult run_case(const CaseSpec& spec_in, const RunOptions& opt) {
   CaseSpec spec = spec_in;
   const bool resuming = !opt.resume_dir.empty();
+  const bool starting = !opt.start_from.empty();
   if (resuming && opt.overwrite) throw InputError("--resume and --overwrite exclude each other");
+  if (resuming && starting) throw InputError("--resume and --start-from exclude each other");
   if (opt.end_time) spec.time.end = *opt.end_time;
   if (resuming) {
     spec.output.directory = opt.resume_dir.string();
@@ -331,12 +408,14 @@ RunResult run_case(const CaseSpec& spec_in, const RunOptions& opt) {
   InflowStats inflow_stats;  // from this process's steps only (a resumed run restarts it)
   Real last_dt = 0;
   int last_iterations = 0;
+  std::string started_json;  // summary.json's "started_from" of a run started from another's state
   if (resuming) {
     if (!fs::exists(dir / "case.resolved.yaml"))
       throw InputError(fmt::format("cannot resume: '{}' is not a porosph output folder (no "
                                    "case.resolved.yaml)",
                                    dir.string()));
     Checkpoint c = load_last_checkpoint(dir, fingerprint, spec.source_file);
+    started_json = started_from_line(dir / "summary.json");
     sim.restore(std::move(c.particles), c.time, c.steps, c.max_accel,
                 DischargeDrive{c.drive_force, c.drive_integral});
     next_out = c.next_output;
@@ -352,16 +431,43 @@ RunResult run_case(const CaseSpec& spec_in, const RunOptions& opt) {
             "cannot resume: '{}' lists {} snapshots up to t = {:.9g} s, the checkpoint {}",
             snaps.series.file().string(), snaps.series.entries().size(), sim.time(), snaps.count));
     }
+    // A run started from another's state (--start-from) has no rows of the steps before it.
+    const std::int64_t before = first_series_step(dir / "timeseries.csv") - 1;
     series.emplace(dir / "timeseries.csv", series_columns(spec), 1000,
-                   CsvWriter::Continue{static_cast<std::size_t>(sim.steps())});
+                   CsvWriter::Continue{static_cast<std::size_t>(sim.steps() - before)});
     write_file_atomic(dir / "case.resolved.yaml", case_to_yaml(spec));
   } else {
+    if (starting) {
+      // Everything is checked before the output folder is touched (the source may not be it).
+      std::error_code ec;
+      if (fs::exists(dir, ec) && fs::equivalent(dir, opt.start_from, ec))
+        throw InputError(fmt::format("--start-from '{}' is the output folder; --resume continues "
+                                     "a run in its own folder",
+                                     opt.start_from.string()));
+      if (!fs::exists(opt.start_from / "case.resolved.yaml"))
+        throw InputError(fmt::format("cannot start from '{}': not a porosph output folder (no "
+                                     "case.resolved.yaml)",
+                                     opt.start_from.string()));
+      Checkpoint c = load_last_checkpoint(opt.start_from, std::nullopt, spec.source_file);
+      if (c.time >= t_end - eps)
+        throw InputError(fmt::format("cannot start from '{}': its state is at t = {:.9g} s, not "
+                                     "before the end time {:.9g} s (give a later --end-time)",
+                                     opt.start_from.string(), c.time, t_end));
+      sim.start_from(std::move(c.particles), c.time, c.steps, c.max_accel,
+                     carried_drive(opt.start_from, spec, {c.drive_force, c.drive_integral}),
+                     opt.start_from.string());
+      ppe_total = c.ppe_iterations_total;
+      next_out = interval * (std::floor((sim.time() + eps) / interval) + 1);
+      started_json = fmt::format("  \"started_from\": {{\"folder\": \"{}\", \"time\": {:.9g}}},\n",
+                                 json_escape(fs::absolute(opt.start_from).lexically_normal().string()),
+                                 sim.time());
+    }
     prepare_output_dir(dir, opt.overwrite);
     write_file_atomic(dir / "case.resolved.yaml", case_to_yaml(spec));
     write_vtp(dir / "walls.vtp", sim.particles(), ParticleKind::wall, 0.0);
     write_porous_zones_vtp(dir / "porous_zones.vtp", spec);
     series.emplace(dir / "timeseries.csv", series_columns(spec), 1000);
-    if (spec.output.vtk) snaps.write(sim.particles(), 0.0);
+    if (spec.output.vtk) snaps.write(sim.particles(), sim.time());
   }
   // Probes sample at t = 0 and at every multiple of probes.interval (steps are shortened to land
   // on them), so the samples before a checkpoint at time t are the multiples <= t.
@@ -435,7 +541,8 @@ RunResult run_case(const CaseSpec& spec_in, const RunOptions& opt) {
     result.wall_seconds = progress.elapsed();
     series->flush();
     write_summary(dir / "summary.json", sim, result, ppe_total, st,
-                  spec.flow.damping_zone ? inflow_stats.json(*spec.flow.damping_zone) : "");
+                  started_json +
+                      (spec.flow.damping_zone ? inflow_stats.json(*spec.flow.damping_zone) : ""));
   };
   try {
     while (sim.time() < t_end - eps) {

@@ -17,6 +17,11 @@ struct RunOptions {
   /// Non-empty: continue the run in this output folder from its last valid checkpoint
   /// (docs/reliability.md, "Restart"); replaces out_dir; overwrite must be false.
   std::filesystem::path resume_dir;
+  /// Non-empty: a new run (in out_dir, or the case's output.directory) that starts from the last
+  /// valid checkpoint of the run in this other output folder, at its time and step, whatever
+  /// case wrote it, provided this case builds the same particles (Simulation::start_from;
+  /// docs/reliability.md, "Start from another run"). Excludes resume_dir.
+  std::filesystem::path start_from;
 };
 
 struct RunResult {

@@ -8,6 +8,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <unordered_map>
 #include <utility>
 
 #include "porosph/app/geometry.hpp"
@@ -411,6 +412,51 @@ void Simulation::restore(ParticleStore ps, Real time, std::int64_t steps, Real m
   solver_.set_max_accel(max_accel);
   solver_.set_drive(drive);
   solver_.reset_solver_state();
+}
+
+void Simulation::start_from(ParticleStore ps, Real time, std::int64_t steps, Real max_accel,
+                            const DischargeDrive& drive, const std::string& source) {
+  const auto refuse = [&](const std::string& why) {
+    throw InputError(fmt::format(
+        "cannot start case '{}' from the state of '{}': {} (a run started from another's state "
+        "may change the physics, numerics, probes and output, not the particles)",
+        spec_.name, source, why));
+  };
+  if (ps.size() != ps_.size() || ps.count(ParticleKind::fluid) != ps_.count(ParticleKind::fluid))
+    refuse(fmt::format("the state has {} particles ({} fluid), the case builds {} ({} fluid)",
+                       ps.size(), ps.count(ParticleKind::fluid), ps_.size(),
+                       ps_.count(ParticleKind::fluid)));
+  std::unordered_map<std::int64_t, std::size_t> slot;
+  slot.reserve(ps_.size());
+  for (std::size_t j = 0; j < ps_.size(); ++j) slot.emplace(ps_.id[j], j);
+  const Real tol = 1e-9 * spec_.numerics.dx;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const auto it = slot.find(ps.id[i]);
+    if (it == slot.end()) refuse(fmt::format("the state's particle id {} is not in the case", ps.id[i]));
+    const std::size_t j = it->second;
+    const char* kind = ps.kind[i] == ParticleKind::wall ? "wall" : "fluid";
+    if (ps.kind[i] != ps_.kind[j])
+      refuse(fmt::format("particle id {} is {} in the state, not in the case", ps.id[i], kind));
+    if (std::abs(ps.m[i] - ps_.m[j]) > 1e-12 * std::abs(ps_.m[j]))
+      refuse(fmt::format("{} particle id {} has mass {:.9g} in the state, {:.9g} in the case "
+                         "(another dx, density or porosity)",
+                         kind, ps.id[i], ps.m[i], ps_.m[j]));
+    if (ps.kind[i] != ParticleKind::wall) continue;
+    if (norm(ps.r[i] - ps_.r[j]) > tol || norm(ps.normal[i] - ps_.normal[j]) > 1e-9)
+      refuse(fmt::format("wall particle id {} is at ({:.9g}, {:.9g}) in the state, ({:.9g}, "
+                         "{:.9g}) in the case (other walls)",
+                         ps.id[i], ps.r[i][0], ps.r[i][1], ps_.r[j][0], ps_.r[j][1]));
+  }
+  restore(std::move(ps), time, steps, max_accel, drive);
+  if (!spec_.porous.empty()) {
+    const SolverParams& sp = solver_.params();
+    for (std::size_t i = 0; i < ps_.size(); ++i) {
+      if (ps_.kind[i] != ParticleKind::fluid) continue;
+      const PorositySample s = porosity_at(sp.porous_zones, ps_.r[i], sp.porosity_field);
+      ps_.n[i] = s.n;
+      ps_.zone[i] = s.zone;
+    }
+  }
 }
 
 FluidTotals Simulation::totals() const {

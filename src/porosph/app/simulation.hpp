@@ -31,6 +31,14 @@ class Simulation {
   void restore(ParticleStore ps, Real time, std::int64_t steps, Real max_accel,
                const DischargeDrive& drive = {});
 
+  /// As restore, for a state saved by a run of another case (`source` names it in messages):
+  /// the physics, numerics and output may differ, the particles may not. Throws InputError
+  /// unless every saved particle has an id this case builds, of the same kind and mass, and
+  /// every wall particle the same position and normal; the porosity of the fluid particles is
+  /// then taken from this case's zones at their saved positions.
+  void start_from(ParticleStore ps, Real time, std::int64_t steps, Real max_accel,
+                  const DischargeDrive& drive, const std::string& source);
+
   [[nodiscard]] Real time() const { return time_; }
   [[nodiscard]] std::int64_t steps() const { return steps_; }
   [[nodiscard]] ParticleStore& particles() { return ps_; }

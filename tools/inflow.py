@@ -8,7 +8,8 @@ ppe_iterations) and OUT/case.resolved.yaml (the damping zone's target `velocity`
 The 1 s windows are (s, s + 1] for whole seconds s from T0 (default: the zone's spin_up) to T1
 (default: the run's end); each window's mean is weighted by the steps' dt, so it is the time
 average of the inflow over the window however the step size varies. Prints the largest deviation
-of a window's mean from the target (issue 4 asks 2 %), the time from which every window holds
+of a window's mean from the target (issue 4 asks 2 %), the RMS of the windows' deviations
+from it (the margin to 2 %), the time from which every window holds
 2 %, the mean over T0-T1, the volume change and the steps; --csv writes every window's mean.
 Exit 2 on a folder without a damping zone's inflow column. The solver's summary.json has the
 same figure over its own windows from spin_up (`inflow.max_abs_deviation_1s_mean`); this tool
@@ -46,6 +47,7 @@ def main(argv=None):
     print(f"inflow: {a.out}: {len(w)} windows of 1 s from {w[0].start:g} to {w[-1].start + 1:g} s; "
           f"largest deviation of a 1 s mean from U0 = {rec.target:g} m/s: {100 * rec.max_deviation:.2f} % "
           f"({w[k].start:g}-{w[k].start + 1:g} s, {w[k].u_mean:.4f} m/s); mean {rec.u_mean:.4f} m/s")
+    print(f"inflow: RMS deviation of the 1 s means from U0: {100 * rec.rms_deviation:.2f} %")
     over = [x for x in w if abs(x.deviation) > inflow.HOLD]
     print(f"inflow: windows beyond 2 %: {len(over)}" +
           ("" if not over else " (" + ", ".join(f"{x.start:g}-{x.start + 1:g} s: {x.u_mean:.4f}"

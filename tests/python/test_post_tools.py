@@ -12,6 +12,7 @@ plot_dambreak.py writes a non-empty PNG and CSV. Run: /usr/bin/python3 tests/pyt
 
 import csv
 import math
+import re
 import subprocess
 import sys
 import tempfile
@@ -288,6 +289,11 @@ class PostToolsTest(unittest.TestCase):
         self.assertEqual(proc.returncode, 0, proc.stderr)
         self.assertIn("6 windows of 1 s from 2 to 8 s", proc.stdout)
         self.assertIn("windows beyond 2 %: 6", proc.stdout)
+        # every window is 2 a / pi = 3.18 % off, so that is their RMS too (to the windows'
+        # 5e-4 of the right-end sum, below)
+        rms = re.search(r"RMS deviation of the 1 s means from U0: ([0-9.]+) %", proc.stdout)
+        self.assertIsNotNone(rms, proc.stdout)
+        self.assertAlmostEqual(float(rms.group(1)) / 100, 2 * a / math.pi, delta=5e-4)
         with open(csv_path) as f:
             rows = list(csv.DictReader(f))
         self.assertEqual([int(r["t_start"]) for r in rows], [2, 3, 4, 5, 6, 7])

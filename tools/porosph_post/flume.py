@@ -901,6 +901,7 @@ def _inflow_lines(inf):
         f"| largest deviation of a 1 s mean from U0 | {_fmt(100 * inf.max_deviation)} % "
         f"({_fmt(inf.max_window)}-{_fmt(inf.max_window + 1)} s) |",
         f"| 1 s windows / beyond {100 * inflowio.HOLD:g} % | {len(inf.windows)} / {inf.beyond} |",
+        f"| RMS deviation of the 1 s means from U0 | {_fmt(100 * inf.rms_deviation)} % |",
         f"| within {100 * inflowio.HOLD:g} % | {held} |",
         f"| mean inflow | {_fmt(inf.u_mean, 'm/s')} |",
         f"| inlet profile: mean RMS of U - u_t(y) | {_fmt(inf.profile_rms_mean, 'm/s')} |",

@@ -41,6 +41,8 @@ class Inflow:
     max_deviation: float = math.nan   # largest |deviation| of a window
     max_window: float = math.nan      # its start [s]
     beyond: int = 0                   # windows with |deviation| > HOLD
+    rms_deviation: float = math.nan   # RMS of the windows' deviations from U0 [-] (the margin: a
+                                      # window beyond HOLD is a HOLD / rms_deviation sigma event)
     held_from: float = math.nan       # earliest start after which all windows hold HOLD (NaN: the last does not)
     u_mean: float = math.nan          # dt-weighted mean over all windows [m/s]
     profile_rms_mean: float = math.nan
@@ -55,6 +57,7 @@ class Inflow:
     def metrics(self):
         """A JSON-friendly dict (the series left out)."""
         keys = ("target", "spin_up", "t0", "t1", "max_deviation", "max_window", "beyond",
+                "rms_deviation",
                 "held_from", "u_mean", "profile_rms_mean", "volume_change", "steps", "end_time")
         d = {k: getattr(self, k) for k in keys}
         d["windows"] = len(self.windows)
@@ -113,6 +116,7 @@ def read_inflow(out_dir, t0=None, t1=None, target=None):
     k = int(np.argmax(dev))
     rec.max_deviation, rec.max_window = float(dev[k]), rec.windows[k].start
     rec.beyond = int((dev > HOLD).sum())
+    rec.rms_deviation = float(np.sqrt((dev ** 2).mean()))
     if dev[-1] <= HOLD:
         first = len(dev)
         while first > 0 and dev[first - 1] <= HOLD:

@@ -24,7 +24,11 @@
 #    U0 over 20-30 s, docs/flumes.md "The seiche").
 #  - damping zone x in [5.5, 6.0] m (2.3 depths long, 2.4 block lengths behind the X/H = 4.47
 #    section), uniform target U0 (the paper gives one inflow speed, its Fig. 3 a near-uniform
-#    exit profile), tau = 0.2 s (a particle spends ~3.8 s, 19 tau, in the zone).
+#    exit profile), tau = 0.05 s (a particle spends ~3.8 s, 76 tau, in the zone). With tau =
+#    0.2 s (shipped until 2026-12-15) the 1 s means of the inflow were 0.70 % of U0 off in RMS
+#    over 20-100 s at n = 0.475, and one window of 80 reached 2.29 %; with 0.05 s, started from
+#    that run's state at 100 s, 0.36 % over 100-120 s (largest 0.89 %), the profiles at the four
+#    sections unchanged within the spread of 20 s means (docs/flumes.md "A stiffer zone").
 #  - turbulence: Smagorinsky SPS, Cs = 0.12 (METHOD.md §5): Re = U0 D / nu ~ 29,000.
 #  - scheme: the consistent projection with the symmetric gradient and Fickian shifting, PPE by
 #    AMG-PCG to 1e-3 (docs/flumes.md "Scheme", "Discharge drive"); the hydrostatic split on the
@@ -62,7 +66,7 @@ porous:
     d50: 0.01
 flow:
   damping_zone:
-    {x_min: 5.5, x_max: 6.0, velocity: 0.13, profile: uniform, tau: 0.2, spin_up: 20,
+    {x_min: 5.5, x_max: 6.0, velocity: 0.13, profile: uniform, tau: 0.05, spin_up: 20,
      drive_time: 2.0, drive_proportional: channel}
 output:
   directory: output/chan2007_n0475

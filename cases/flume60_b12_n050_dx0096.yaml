@@ -20,10 +20,12 @@
 #    Kp = 5.8e-6 m^2, Cf = 0.34.
 #  - damping zone x in [52, 60] m: 8 m (3.3 depths) long and 16 m behind the last section, so
 #    that the wake of the largest block (recirculation ~10 block heights) is relaxed before it
-#    re-enters; tau = 0.2 s (a particle spends ~8 s, 40 tau, in the zone). With tau = 1 s a
+#    re-enters; tau = 0.05 s (a particle spends ~8 s, 160 tau, in the zone). With tau = 1 s a
 #    seiche between the block and the zone (period 8.9 s) moved the inflow's 1 s means by 6 %
 #    of U0; with 0.2 s and the drive on the channel's momentum they stayed within 1.73 %
-#    (docs/flumes.md "The seiche", 2026-12-14).
+#    (docs/flumes.md "The seiche", 2026-12-14), RMS 0.9 % for the 1.5 m block over 40-100 s
+#    with one window of 60 at 2.1 %; with 0.05 s (since 2026-12-15), branched from that run at
+#    100 s, RMS 0.46 % and within 0.98 % over 110-120 s (docs/flumes.md "A stiffer zone").
 #  - spin_up 25 s (the inflow statistics of summary.json start there): the start-up's last swing
 #    ends at ~22 s. From t = 0 the 1 s means were 3.8 % off at 20-21 s and within 1.94 % from
 #    22 s to 80 s (flume60_b12_n050, 2026-12-14).
@@ -63,7 +65,7 @@ porous:
 flow:
   damping_zone:
     {x_min: 52.0, x_max: 60.0, velocity: 1.0, profile: log_law, depth: 2.4, roughness: 0.01,
-     tau: 0.2, spin_up: 25, drive_time: 2.0, drive_proportional: channel}
+     tau: 0.05, spin_up: 25, drive_time: 2.0, drive_proportional: channel}
 output:
   directory: output/flume60_b12_n050_dx0096
   interval: 1.0

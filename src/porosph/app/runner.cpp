@@ -213,11 +213,11 @@ Checkpoint load_last_checkpoint(const fs::path& dir, std::optional<std::uint64_t
 }
 
 /// The step of the first row of a run's timeseries.csv (column "step"): 1, unless the run was
-/// started from another run's state; 1 also when there is no row yet.
-std::int64_t first_series_step(const fs::path& file) {
+/// started from another run's state; nothing when the file has no row yet.
+std::optional<std::int64_t> first_series_step(const fs::path& file) {
   std::ifstream in(file);
   std::string header, row;
-  if (!std::getline(in, header) || !std::getline(in, row) || row.empty()) return 1;
+  if (!std::getline(in, header) || !std::getline(in, row) || row.empty()) return std::nullopt;
   std::size_t at = 0;
   for (int comma = 0; comma < 2; ++comma) {
     at = row.find(',', at);
@@ -431,8 +431,12 @@ RunResult run_case(const CaseSpec& spec_in, const RunOptions& opt) {
             "cannot resume: '{}' lists {} snapshots up to t = {:.9g} s, the checkpoint {}",
             snaps.series.file().string(), snaps.series.entries().size(), sim.time(), snaps.count));
     }
-    // A run started from another's state (--start-from) has no rows of the steps before it.
-    const std::int64_t before = first_series_step(dir / "timeseries.csv") - 1;
+    // A run started from another's state (--start-from) has no rows of the steps before it (and
+    // one stopped before its first step has none at all); any other run's series starts at step
+    // 1, and one shorter than the checkpoint says is refused below.
+    const std::optional<std::int64_t> first = first_series_step(dir / "timeseries.csv");
+    const std::int64_t before =
+        started_json.empty() ? 0 : first.value_or(sim.steps() + 1) - 1;
     series.emplace(dir / "timeseries.csv", series_columns(spec), 1000,
                    CsvWriter::Continue{static_cast<std::size_t>(sim.steps() - before)});
     write_file_atomic(dir / "case.resolved.yaml", case_to_yaml(spec));

@@ -37,9 +37,11 @@ validate: build
 # The paper's whole study (tools/paper.py): every case of the paper into output/paper/, its
 # figures and tables, output/paper/summary.md. Hours at the paper's resolutions;
 # PAPER_END_TIME=T cuts every run to T s simulated (a smoke check of the pipeline).
+# PAPER_JOBS=N runs N cases at once (default one per core, each on one thread).
 PAPER_END_TIME ?=
+PAPER_JOBS ?=
 paper: build
-	$(PYTHON) tools/paper.py --porosph $(BUILD)/bin/porosph $(if $(PAPER_END_TIME),--end-time $(PAPER_END_TIME),)
+	$(PYTHON) tools/paper.py --porosph $(BUILD)/bin/porosph $(if $(PAPER_END_TIME),--end-time $(PAPER_END_TIME),) $(if $(PAPER_JOBS),--jobs $(PAPER_JOBS),)
 
 bench: deps
 	@cmake -S . -B $(BUILD)-bench -DCMAKE_BUILD_TYPE=Release -DPOROSPH_BUILD_BENCH=ON > /dev/null

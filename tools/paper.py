@@ -3,13 +3,20 @@
 
     make paper                                   (all cases, the paper's end times: hours)
     make paper PAPER_END_TIME=2                  (smoke check: every run cut to 2 s simulated)
-    /usr/bin/python3 tools/paper.py [--end-time T] [--only PATTERN] [--post-only] [--out DIR]
+    make paper PAPER_JOBS=1                      (one run at a time, with every core)
+    /usr/bin/python3 tools/paper.py [--end-time T] [--only PATTERN] [--jobs N] [--threads N]
+                                    [--post-only] [--rerun] [--out DIR]
 
 For each case of STUDY that exists under cases/ (a missing one is skipped with a message), runs
-`porosph run` into OUT/<case>/ (default OUT = output/paper), post-processes it with
-porosph_post.flume into OUT/<case>/post/, compares the convergence sets across dx into
-OUT/convergence_<set>/, and writes OUT/summary.md with one table of every run's back vortex
-and internal velocity, the block-size and porosity trends (trends.png, trends.csv) and links.
+`porosph run` into OUT/<case>/ (default OUT = output/paper; the solver's log in OUT/<case>.log),
+post-processes it with porosph_post.flume into OUT/<case>/post/, compares the convergence sets
+across dx into OUT/convergence_<set>/, and writes OUT/summary.md with one table of every run's
+back vortex and internal velocity, the block-size and porosity trends (trends.png, trends.csv)
+and links.
+
+--jobs N runs N cases at once (default: one per core), each with --threads threads (default:
+the cores divided among the jobs). Every --progress-interval seconds a line gives each running
+case's simulated time, percentage and the solver's ETA.
 
 Each run uses a copy of its case, OUT/<case>.run.yaml: unchanged, except that
   - a case without output.grid gets one (spacing dx, from 5 H upstream to 15 H downstream of
@@ -17,8 +24,11 @@ Each run uses a copy of its case, OUT/<case>.run.yaml: unchanged, except that
     need the time-averaged grid;
   - with --end-time (or PAPER_END_TIME) time.end is T and probes.averaging becomes the second
     half of the shortened run [T/2, T], so that the smoke check has means to plot.
-A run whose OUT/<case>/summary.json says "completed" for the same run file is not repeated
-unless --rerun is given.
+A run whose OUT/<case>/summary.json says "completed" at the run copy's end time, for the same
+run copy, is not repeated. One that stopped before its end with a checkpoint (Ctrl-C or SIGTERM
+to paper.py stops every running solver cleanly; a killed machine leaves the last periodic
+checkpoint) is resumed from it (`porosph run --resume`), unless its case has changed since it
+started. --rerun starts every run anew.
 """
 
 import argparse
@@ -26,6 +36,8 @@ import fnmatch
 import json
 import math
 import os
+import re
+import signal
 import subprocess
 import sys
 import time
@@ -114,14 +126,84 @@ def run_case_file(case, src, out_root, end_time):
 
 
 def already_done(out_dir, run_file):
+    """True when OUT/<case> holds a run of this run copy that reached its end time."""
     summary = out_dir / "summary.json"
     if not summary.is_file() or not (out_dir / "case.resolved.yaml").is_file():
         return False
     try:
         s = json.loads(summary.read_text())
-    except ValueError:
+        end = float((yaml.safe_load(run_file.read_text()).get("time") or {}).get("end", math.inf))
+    except (ValueError, yaml.YAMLError):
         return False
-    return s.get("status") == "completed" and summary.stat().st_mtime > run_file.stat().st_mtime
+    # A run cut short by hand (`porosph run ... --end-time T`) also says "completed".
+    reached = float(s.get("simulated_time", -math.inf)) >= end - 1e-9 * max(1.0, abs(end))
+    return (s.get("status") == "completed" and reached
+            and summary.stat().st_mtime > run_file.stat().st_mtime)
+
+
+def resumable(out_dir, run_file):
+    """True when OUT/<case> holds a checkpoint of a run of this run copy that did not finish.
+
+    The run copy must be older than the run's case.resolved.yaml (written when that run
+    started): a case edited since is run anew. porosph itself checks that the checkpoint belongs
+    to the case (its fingerprint) and refuses a resume otherwise.
+    """
+    resolved = out_dir / "case.resolved.yaml"
+    if not resolved.is_file() or run_file.stat().st_mtime > resolved.stat().st_mtime:
+        return False
+    if not any((out_dir / f).is_file() for f in CHECKPOINT_FILES):
+        return False
+    try:
+        status = json.loads((out_dir / "summary.json").read_text()).get("status")
+    except (OSError, ValueError):
+        status = None  # killed hard: no summary yet, or one of an earlier part of the run
+    return status != "unstable"
+
+
+def default_jobs():
+    return max(1, os.cpu_count() or 1)
+
+
+class Job:
+    """One `porosph run` of the study, in its own session (a Ctrl-C reaches paper.py, which
+    forwards one SIGINT: a second would kill the solver before it writes its checkpoint)."""
+
+    def __init__(self, case, what, k, cmd, out_dir, log_path, resume):
+        self.case, self.what, self.k, self.out_dir, self.log_path = case, what, k, out_dir, log_path
+        self.resume = resume
+        self.t0 = time.monotonic()
+        with open(log_path, "a") as log:
+            log.write(f"\n# paper.py {time.strftime('%Y-%m-%d %H:%M:%S')}: {' '.join(cmd)}\n")
+        self.log = open(log_path, "a")
+        self.proc = subprocess.Popen(cmd, stdout=self.log, stderr=subprocess.STDOUT,
+                                     stdin=subprocess.DEVNULL, start_new_session=True)
+        self.signalled = False
+
+    def interrupt(self):
+        if self.proc.poll() is None and not self.signalled:
+            self.proc.send_signal(signal.SIGINT)
+            self.signalled = True
+
+    def progress(self):
+        """The solver's last progress line: "t = ... (...%) ... ETA hh:mm:ss", shortened."""
+        try:
+            with open(self.log_path, "rb") as f:
+                f.seek(0, os.SEEK_END)
+                f.seek(max(0, f.tell() - 4096))
+                tail = f.read().decode(errors="replace")
+        except OSError:
+            return "starting"
+        found = PROGRESS_LINE.findall(tail)
+        if not found:
+            return "starting"
+        t, pct, eta = found[-1]
+        return f"t = {float(t):.4g} s ({float(pct):.1f} %, ETA {eta})"
+
+
+#: The solver's periodic progress line (src/porosph/app/runner.cpp, Progress) in its log.
+PROGRESS_LINE = re.compile(r"t = ([0-9.eE+-]+) s \(\s*([0-9.]+)%\).*?ETA (\d+:\d\d:\d\d)")
+#: The checkpoint files of a run folder (src/porosph/app/runner.hpp).
+CHECKPOINT_FILES = ("checkpoint.bin", "checkpoint.prev.bin")
 
 
 def main(argv=None):
@@ -134,10 +216,19 @@ def main(argv=None):
     p.add_argument("--end-time", type=float, default=float(env_end) if env_end else None,
                    help="simulated end time of every run [s] (smoke check; env PAPER_END_TIME)")
     p.add_argument("--only", default="*", help="glob of the cases to run (default all)")
-    p.add_argument("--threads", type=int, default=0, help="OpenMP threads per run (default all)")
+    env_jobs = os.environ.get("PAPER_JOBS", "").strip()
+    p.add_argument("--jobs", type=int, default=int(env_jobs) if env_jobs else default_jobs(),
+                   help="runs at once (default: one per core; env PAPER_JOBS)")
+    p.add_argument("--threads", type=int, default=0,
+                   help="OpenMP threads per run (default: the cores shared among the jobs)")
+    p.add_argument("--progress-interval", type=float, default=60.0,
+                   help="seconds between progress lines (default 60)")
     p.add_argument("--post-only", action="store_true", help="post-process existing runs only")
-    p.add_argument("--rerun", action="store_true", help="rerun completed runs too")
+    p.add_argument("--rerun", action="store_true",
+                   help="rerun completed runs too, and start interrupted ones anew")
     a = p.parse_args(argv)
+    if a.jobs < 1 or a.threads < 0 or not a.progress_interval > 0:
+        p.error("--jobs must be >= 1, --threads >= 0 and --progress-interval > 0")
     a.out.mkdir(parents=True, exist_ok=True)
     cases = [(c, what) for c, what in STUDY if fnmatch.fnmatch(c, a.only)]
     present = [(c, what) for c, what in cases if (a.cases_dir / f"{c}.yaml").is_file()]
@@ -148,14 +239,17 @@ def main(argv=None):
         print(f"paper: error: no solver at {a.porosph} (make build)", file=sys.stderr)
         return 2
     mode = f"end time {a.end_time:g} s (smoke check)" if a.end_time else "the cases' own end times"
-    print(f"paper: {len(present)} of {len(STUDY)} cases, {mode}, into {a.out}", flush=True)
+    threads = a.threads or max(1, default_jobs() // a.jobs)
+    print(f"paper: {len(present)} of {len(STUDY)} cases, {mode}, into {a.out}"
+          + ("" if a.post_only else f"; {a.jobs} run(s) at once, {threads} thread(s) each"),
+          flush=True)
     status = {}
     t_all = time.monotonic()
+    queue = []  # (k, case, what, out_dir, run_file, resume)
     for k, (case, what) in enumerate(present, 1):
         out_dir = a.out / case
         run_file, notes = run_case_file(case, a.cases_dir / f"{case}.yaml", a.out, a.end_time)
-        print(f"\npaper: [{k}/{len(present)}] {case}: {what}  (elapsed {hms(time.monotonic() - t_all)})",
-              flush=True)
+        print(f"paper: [{k}/{len(present)}] {case}: {what}", flush=True)
         for n in notes:
             print(f"paper:     {n}", flush=True)
         if a.post_only:
@@ -164,21 +258,18 @@ def main(argv=None):
             print("paper:     completed earlier; not rerun (--rerun to force)", flush=True)
             status[case] = "completed (earlier)"
         else:
-            cmd = [str(a.porosph), "run", str(run_file), "--out", str(out_dir), "--overwrite"]
-            if a.threads:
-                cmd += ["--threads", str(a.threads)]
-            t0 = time.monotonic()
-            rc = subprocess.call(cmd)
-            took = time.monotonic() - t0
-            status[case] = "completed" if rc == 0 else f"failed (exit {rc})"
-            print(f"paper:     {status[case]} in {hms(took)}", flush=True)
-        if (out_dir / "case.resolved.yaml").is_file():
-            try:
-                flume.postprocess(out_dir)
-                print(f"paper:     post-processed -> {out_dir / 'post' / 'summary.md'}", flush=True)
-            except Exception as e:  # a broken run must not stop the study
-                print(f"paper:     post-processing failed: {e}", flush=True)
-                status[case] += f"; post-processing failed: {e}"
+            queue.append((k, case, what, out_dir, run_file,
+                          not a.rerun and resumable(out_dir, run_file)))
+    if a.post_only:
+        for case, _ in present:
+            postprocess(a.out / case, case, status)
+    else:
+        interrupted = run_queue(a, queue, threads, len(present), status, t_all)
+        if interrupted:
+            print(f"\npaper: interrupted after {hms(time.monotonic() - t_all)}; the runs stopped "
+                  "with a checkpoint. Run the same command again to resume them.", flush=True)
+            write_summary(a.out, present, status, [], a.end_time)
+            return 130
     conv_done = []
     for name, members in CONVERGENCE.items():
         dirs = [a.out / c for c in members if (a.out / c / "post" / "metrics.json").is_file()]
@@ -196,6 +287,73 @@ def main(argv=None):
     write_summary(a.out, present, status, conv_done, a.end_time)
     print(f"\npaper: done in {hms(time.monotonic() - t_all)} -> {a.out / 'summary.md'}", flush=True)
     return 0 if all(s.startswith("completed") or s == "post-only" for s in status.values()) else 1
+
+
+def postprocess(out_dir, case, status):
+    if not (out_dir / "case.resolved.yaml").is_file():
+        return
+    try:
+        flume.postprocess(out_dir)
+        print(f"paper:     {case}: post-processed -> {out_dir / 'post' / 'summary.md'}", flush=True)
+    except Exception as e:  # noqa: BLE001 (a broken run must not stop the study)
+        print(f"paper:     {case}: post-processing failed: {e}", flush=True)
+        status[case] += f"; post-processing failed: {e}"
+
+
+def run_queue(a, queue, threads, n_cases, status, t_all):
+    """Runs the queued cases, a.jobs at a time, printing their progress; post-processes each
+    as it ends. Returns True when interrupted (SIGINT or SIGTERM to paper.py): every running
+    solver is then asked to stop once, writes its checkpoint, and is waited for."""
+    pending, running = list(queue), []
+    last_progress = time.monotonic()
+
+    def on_term(signum, frame):  # SIGTERM as Ctrl-C: stop the runs cleanly
+        raise KeyboardInterrupt
+
+    old_term = signal.signal(signal.SIGTERM, on_term)
+    try:
+        while pending or running:
+            while pending and len(running) < a.jobs:
+                k, case, what, out_dir, run_file, resume = pending.pop(0)
+                cmd = [str(a.porosph), "run", str(run_file), "--threads", str(threads)]
+                cmd += ["--resume", str(out_dir)] if resume else ["--out", str(out_dir), "--overwrite"]
+                log_path = a.out / f"{case}.log"
+                running.append(Job(case, what, k, cmd, out_dir, log_path, resume))
+                print(f"paper: start [{k}/{n_cases}] {case}"
+                      + (" (resuming from its checkpoint)" if resume else "")
+                      + f", log {log_path}  (elapsed {hms(time.monotonic() - t_all)})", flush=True)
+            time.sleep(0.1)
+            for job in [j for j in running if j.proc.poll() is not None]:
+                running.remove(job)
+                job.log.close()
+                rc = job.proc.returncode
+                took = hms(time.monotonic() - job.t0)
+                status[job.case] = ("completed" if rc == 0 else
+                                    "interrupted (resumable)" if rc == 130 else f"failed (exit {rc})")
+                print(f"paper: [{job.k}/{n_cases}] {job.case} {status[job.case]} in {took}"
+                      + ("" if rc == 0 else f"; see {job.log_path}"), flush=True)
+                postprocess(job.out_dir, job.case, status)
+            if running and time.monotonic() - last_progress >= a.progress_interval:
+                last_progress = time.monotonic()
+                print(f"paper: {hms(time.monotonic() - t_all)}  running "
+                      + "; ".join(f"{j.case} {j.progress()}" for j in running)
+                      + f"  | {len(pending)} waiting", flush=True)
+    except KeyboardInterrupt:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)  # a second Ctrl-C must not abandon them
+        for job in running:
+            job.interrupt()
+        for job in running:
+            rc = job.proc.wait()
+            job.log.close()
+            status[job.case] = "interrupted (resumable)" if rc == 130 else f"failed (exit {rc})"
+            print(f"paper: [{job.k}/{n_cases}] {job.case} {status[job.case]}", flush=True)
+        for k, case, *_ in pending:
+            status[case] = "not run (interrupted)"
+        return True
+    finally:
+        signal.signal(signal.SIGTERM, old_term)
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+    return False
 
 
 def _metrics(out_root, case):

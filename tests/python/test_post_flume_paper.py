@@ -11,13 +11,21 @@ and probes.averaging [2, 5] s; runs `paper.py --cases-dir ... --end-time 0.4` an
   - each run was post-processed (every figure), the convergence set chan2007_n0349 was compared
     (convergence.csv holds a row per run and section, the reference's differences are 0) and
     summary.md lists both runs;
-  - a second call does not rerun completed runs.
+  - the two runs ran at once (--jobs 2), with progress lines naming each;
+  - a second call does not rerun completed runs;
+  - SIGINT to paper.py stops its run with a checkpoint (exit 130), and the same command again
+    resumes it: its timeseries.csv has the uninterrupted run's steps, and its kinetic energy,
+    volume and max speed within the PPE's tolerance of it (1e-5);
+  - a run that "completed" short of the run copy's end (`porosph run --end-time`) is not taken
+    as done: paper.py carries it to the end, again byte-identical.
 """
 
 import csv
 import json
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import yaml
@@ -54,6 +62,22 @@ time: {{end: 5}}
 """
 
 
+def compare_series(a_path, b_path):
+    """(same t and step columns, largest relative difference of the kinetic energy, the fluid
+    volume and the max speed) between two timeseries.csv files."""
+    def read(path):
+        with open(path) as f:
+            return list(csv.DictReader(f))
+    a, b = read(a_path), read(b_path)
+    same = len(a) == len(b) and all(x["t"] == y["t"] and x["step"] == y["step"] for x, y in zip(a, b))
+    worst = 0.0
+    for x, y in zip(a, b):
+        for col in ("kinetic_energy", "fluid_volume", "max_speed"):
+            u, v = float(x[col]), float(y[col])
+            worst = max(worst, abs(u - v) / max(abs(v), 1e-300))
+    return same, worst
+
+
 def check(cond, msg):
     if not cond:
         print(f"post_flume_paper: FAILED: {msg}", file=sys.stderr)
@@ -69,7 +93,8 @@ def main():
     out = scratch / "paper"
     cmd = [sys.executable, str(REPO_ROOT / "tools" / "paper.py"), "--porosph", str(porosph),
            "--cases-dir", str(cases), "--out", str(out), "--end-time", "0.4", "--threads", "1"]
-    r = subprocess.run(cmd + ["--rerun"], capture_output=True, text=True)
+    r = subprocess.run(cmd + ["--rerun", "--jobs", "2", "--progress-interval", "0.5"],
+                       capture_output=True, text=True)
     log = r.stdout + r.stderr
     check(r.returncode == 0, f"paper.py failed ({r.returncode}):\n{log}")
     skipped = [line for line in log.splitlines() if line.startswith("paper: skip ")]
@@ -104,11 +129,65 @@ def main():
     m = json.loads((out / "chan2007_n0349" / "post" / "metrics.json").read_text())
     rate = m["shear_layer"]["rate"]
     check(f"{rate:.3g} / " in summary, f"summary.md lacks chan2007_n0349's shear-layer rate {rate:.3g}")
+    lines = log.splitlines()
+    starts = [i for i, ln in enumerate(lines) if ln.startswith("paper: start [")]
+    ends = [i for i, ln in enumerate(lines) if " completed in " in ln]
+    check(len(starts) == 2 and len(ends) == 2 and max(starts) < min(ends),
+          f"--jobs 2 did not start both runs before the first ended:\n{log}")
+    progress = [ln for ln in lines if " running " in ln and "ETA" in ln]
+    check(progress and all("chan2007_n0349" in ln for ln in progress),
+          f"no progress line with the solver's time and ETA:\n{log}")
     r = subprocess.run(cmd, capture_output=True, text=True)
     check(r.returncode == 0 and r.stdout.count("completed earlier; not rerun") == 2,
           f"second call reran:\n{r.stdout}{r.stderr}")
-    print("post_flume_paper: 2 runs, post-processing, convergence and summary.md written; "
-          "9 missing cases skipped; completed runs not repeated")
+    reference = (out / "chan2007_n0349" / "timeseries.csv").read_bytes()
+
+    # Interrupted, then resumed by the same command.
+    out_r = scratch / "paper_resume"
+    cmd_r = cmd[:cmd.index("--out")] + ["--out", str(out_r)] + cmd[cmd.index("--out") + 2:]
+    cmd_r += ["--only", "chan2007_n0349", "--jobs", "1", "--rerun"]
+    proc = subprocess.Popen(cmd_r, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    run_dir = out_r / "chan2007_n0349"
+    deadline = time.time() + 300
+    # The second snapshot (t = 0.1 s of 0.4) is written after the solver's handlers are installed.
+    while not (run_dir / "vtk" / "fluid_000001.vtp").exists():
+        check(proc.poll() is None and time.time() < deadline, "the run ended before the signal")
+        time.sleep(0.01)
+    proc.send_signal(signal.SIGINT)
+    log_r, _ = proc.communicate(timeout=300)
+    check(proc.returncode == 130 and "Run the same command again to resume" in log_r,
+          f"SIGINT: exit {proc.returncode}, expected 130 and a resume hint:\n{log_r}")
+    summary_r = json.loads((run_dir / "summary.json").read_text())
+    check(summary_r["status"] == "interrupted" and (run_dir / "checkpoint.bin").is_file(),
+          f"SIGINT: status {summary_r['status']}, checkpoint {(run_dir / 'checkpoint.bin').is_file()}")
+    t_stop = summary_r["simulated_time"]
+    check(t_stop < 0.4, f"SIGINT: the run went on to its end ({t_stop} s)")
+    cmd_again = [c for c in cmd_r if c != "--rerun"]
+    r = subprocess.run(cmd_again, capture_output=True, text=True)
+    check(r.returncode == 0 and "(resuming from its checkpoint)" in r.stdout,
+          f"the second call did not resume ({r.returncode}):\n{r.stdout}{r.stderr}")
+    # The stop renewed the solver's state (neighbour list, PPE hierarchy) at a step where the
+    # straight run did not (docs/reliability.md "Exactness"): the same steps, and the same
+    # solution to the PPE's tolerance (1e-5, relative).
+    same_steps, worst = compare_series(run_dir / "timeseries.csv", out / "chan2007_n0349" / "timeseries.csv")
+    check(same_steps and worst < 1e-5,
+          f"interrupted at {t_stop} s and resumed: steps equal {same_steps}, largest relative "
+          f"difference of kinetic energy, volume and max speed {worst:.3g} (at most 1e-5)")
+
+    # A run completed short of the run copy's end is carried on to it.
+    short = subprocess.run([str(porosph), "run", str(out_r / "chan2007_n0349.run.yaml"), "--out",
+                            str(run_dir), "--overwrite", "--end-time", "0.2", "--quiet",
+                            "--threads", "1"], capture_output=True, text=True)
+    check(short.returncode == 0, f"short run failed:\n{short.stderr}")
+    r = subprocess.run(cmd_again, capture_output=True, text=True)
+    check(r.returncode == 0 and "completed earlier" not in r.stdout,
+          f"a run completed at 0.2 of 0.4 s was taken as done ({r.returncode}):\n{r.stdout}{r.stderr}")
+    check(json.loads((run_dir / "summary.json").read_text())["simulated_time"] >= 0.4 - 1e-12 and
+          (run_dir / "timeseries.csv").read_bytes() == reference,
+          "the short run carried on to 0.4 s differs from the straight run")
+    print("post_flume_paper: 2 runs at once, post-processing, convergence and summary.md written; "
+          "9 missing cases skipped; completed runs not repeated; SIGINT at "
+          f"{t_stop:.3g} s and resume within {worst:.2g}; a short run carried to its end byte-identical")
     return 0
 
 

@@ -183,6 +183,30 @@ TEST_F(Checkpoints, RunResumeContinuesTheSeriesWithoutGapOrDuplicate) {
   for (std::size_t k = 0; k < rows.size(); ++k) EXPECT_EQ(rows[k][2], static_cast<double>(k + 1));
 }
 
+/// Probes at an interval that is not a binary fraction: the step lands on each sample time, and
+/// a resumed run, which starts counting the samples at the checkpoint, must reach the same
+/// times to the last bit as the straight run (30 x 0.0004 summed is not 30 * 0.0004; before
+/// 2026-12-15 the runner summed, and the resumed run's step cap differed in the last bit).
+TEST_F(Checkpoints, RunResumeWithProbesAtANonBinaryIntervalIsBitwise) {
+  std::string yaml = kTank +
+                     "probes:\n"
+                     "  interval: 0.0004\n"
+                     "  points: [{name: c, at: [0.05, 0.02]}]\n";
+  // Steps of dt_max that the sample times cap (a step lands on t = k * 0.0004 exactly or not).
+  const std::string plain = "numerics: {dx: 0.01}";
+  ASSERT_NE(yaml.find(plain), std::string::npos);
+  yaml.replace(yaml.find(plain), plain.size(), "numerics: {dx: 0.01, dt_max: 0.0001}");
+  const CaseSpec spec = test::case_from_yaml(yaml);
+  ASSERT_TRUE(spec.probes.any());
+  Real sum = 0;
+  for (int k = 0; k < 30; ++k) sum += 0.0004;
+  ASSERT_NE(sum, 30 * 0.0004);  // the round-off that the schedule must not depend on
+  const fs::path root = scratch("run_probes");
+  expect_split_run_repeats_straight(spec, root);
+  EXPECT_EQ(test::read_file(root / "straight" / "probes" / "points.csv"),
+            test::read_file(root / "split" / "probes" / "points.csv"));
+}
+
 TEST_F(Checkpoints, ResumeFallsBackToThePreviousCheckpointWhenTheNewestIsCorrupt) {
   const CaseSpec spec = test::case_from_yaml(kTank);
   const fs::path root = scratch("fallback");

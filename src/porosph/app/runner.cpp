@@ -478,6 +478,9 @@ RunResult run_case(const CaseSpec& spec_in, const RunOptions& opt) {
   const Real pr_interval = spec.probes.interval;
   std::unique_ptr<ProbeRecorder> probes;
   Real next_probe = std::numeric_limits<Real>::infinity();
+  // Sample times are exact multiples k * interval (not a running sum, whose round-off a resumed
+  // run, which starts from k, would not share: the step cap there would differ in the last bit).
+  std::size_t probe_index = 0;
   // Gridded fields (output.grid): a snapshot at every output time, the running mean at the
   // probe sampling times.
   std::unique_ptr<GridRecorder> grid;
@@ -504,7 +507,8 @@ RunResult run_case(const CaseSpec& spec_in, const RunOptions& opt) {
     if (spec.probes.any())
       probes = std::make_unique<ProbeRecorder>(dir, spec.probes, resuming ? done : 0, resuming);
     if (!resuming) sample_probes();
-    next_probe = pr_interval * static_cast<Real>(done);
+    probe_index = done;
+    next_probe = pr_interval * static_cast<Real>(probe_index);
   }
   // Periodic checkpoints at multiples of the interval (the schedule does not touch dt, so a run
   // with checkpoints takes exactly the steps of one without).
@@ -576,7 +580,7 @@ RunResult run_case(const CaseSpec& spec_in, const RunOptions& opt) {
       if ((probes || grid) && sim.time() >= next_probe - 1e-9 * pr_interval) {
         ScopedPhase timer(sim.solver().timers(), Phase::output);
         sample_probes();
-        next_probe += pr_interval;
+        next_probe = pr_interval * static_cast<Real>(++probe_index);
       }
       if (ck_interval > 0 && sim.time() >= next_ckpt - eps) {
         ScopedPhase timer(sim.solver().timers(), Phase::output);

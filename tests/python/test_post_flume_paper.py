@@ -22,6 +22,7 @@ and probes.averaging [2, 5] s; runs `paper.py --cases-dir ... --end-time 0.4` an
 
 import csv
 import json
+import shutil
 import signal
 import subprocess
 import sys
@@ -144,6 +145,8 @@ def main():
 
     # Interrupted, then resumed by the same command.
     out_r = scratch / "paper_resume"
+    shutil.rmtree(out_r, ignore_errors=True)  # a snapshot left by an earlier test run would
+    # let the signal below go out before this run has started
     cmd_r = cmd[:cmd.index("--out")] + ["--out", str(out_r)] + cmd[cmd.index("--out") + 2:]
     cmd_r += ["--only", "chan2007_n0349", "--jobs", "1", "--rerun"]
     proc = subprocess.Popen(cmd_r, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)

@@ -168,9 +168,8 @@ class Job:
     """One `porosph run` of the study, in its own session (a Ctrl-C reaches paper.py, which
     forwards one SIGINT: a second would kill the solver before it writes its checkpoint)."""
 
-    def __init__(self, case, what, k, cmd, out_dir, log_path, resume):
-        self.case, self.what, self.k, self.out_dir, self.log_path = case, what, k, out_dir, log_path
-        self.resume = resume
+    def __init__(self, case, k, cmd, out_dir, log_path):
+        self.case, self.k, self.out_dir, self.log_path = case, k, out_dir, log_path
         self.t0 = time.monotonic()
         with open(log_path, "a") as log:
             log.write(f"\n# paper.py {time.strftime('%Y-%m-%d %H:%M:%S')}: {' '.join(cmd)}\n")
@@ -245,7 +244,7 @@ def main(argv=None):
           flush=True)
     status = {}
     t_all = time.monotonic()
-    queue = []  # (k, case, what, out_dir, run_file, resume)
+    queue = []  # (k, case, out_dir, run_file, resume)
     for k, (case, what) in enumerate(present, 1):
         out_dir = a.out / case
         run_file, notes = run_case_file(case, a.cases_dir / f"{case}.yaml", a.out, a.end_time)
@@ -257,9 +256,9 @@ def main(argv=None):
         elif not a.rerun and already_done(out_dir, run_file):
             print("paper:     completed earlier; not rerun (--rerun to force)", flush=True)
             status[case] = "completed (earlier)"
+            postprocess(out_dir, case, status)  # with the current post-processing
         else:
-            queue.append((k, case, what, out_dir, run_file,
-                          not a.rerun and resumable(out_dir, run_file)))
+            queue.append((k, case, out_dir, run_file, not a.rerun and resumable(out_dir, run_file)))
     if a.post_only:
         for case, _ in present:
             postprocess(a.out / case, case, status)
@@ -314,11 +313,11 @@ def run_queue(a, queue, threads, n_cases, status, t_all):
     try:
         while pending or running:
             while pending and len(running) < a.jobs:
-                k, case, what, out_dir, run_file, resume = pending.pop(0)
+                k, case, out_dir, run_file, resume = pending.pop(0)
                 cmd = [str(a.porosph), "run", str(run_file), "--threads", str(threads)]
                 cmd += ["--resume", str(out_dir)] if resume else ["--out", str(out_dir), "--overwrite"]
                 log_path = a.out / f"{case}.log"
-                running.append(Job(case, what, k, cmd, out_dir, log_path, resume))
+                running.append(Job(case, k, cmd, out_dir, log_path))
                 print(f"paper: start [{k}/{n_cases}] {case}"
                       + (" (resuming from its checkpoint)" if resume else "")
                       + f", log {log_path}  (elapsed {hms(time.monotonic() - t_all)})", flush=True)

@@ -29,6 +29,11 @@ std::string where(const CaseSpec& spec, const SourceRef& ref) {
 VecD initial_velocity(const InitialVelocitySpec& iv, const Vec2& x) {
   if (iv.kind == InitialVelocityKind::uniform) return iv.value;
   const Real k = 2.0 * kPi / iv.wavelength;
+  if (iv.kind == InitialVelocityKind::standing_wave) {
+    const Real y = x[1] - iv.bed;
+    return VecD{{iv.amplitude * std::sin(k * x[0]) * std::cosh(k * y),
+                 -iv.amplitude * std::cos(k * x[0]) * std::sinh(k * y)}};
+  }
   return VecD{{-iv.amplitude * std::cos(k * x[0]) * std::sin(k * x[1]),
                iv.amplitude * std::sin(k * x[0]) * std::cos(k * x[1])}};
 }
@@ -249,6 +254,7 @@ SolverParams solver_params_from_case(const CaseSpec& spec) {
   p.dt_max = nm.dt_max;
   p.dt_min = nm.dt_min;
   p.free_surface_threshold = nm.free_surface_threshold;
+  p.scheme = nm.scheme;
   p.pressure_gradient = nm.pressure_gradient;
   p.ppe_operator = nm.ppe.op;
   p.ppe_source = nm.ppe.source;

@@ -4,6 +4,12 @@
 
 namespace porosph {
 
+/// numerics.scheme: the production scheme (solver/pressure_projection.hpp, the default of a
+/// case with no scheme keys); wu2020, the paper's own scheme (Shao & Lo 2003 Laplacian,
+/// density-invariant source, symmetric gradient); legacy, the earlier variants chosen by the
+/// numerics.ppe keys (kept until the shipped cases leave them, docs/decisions/0010).
+enum class SchemeKind { production, wu2020, legacy };
+
 enum class KernelKind { cubic_spline, wendland_c2 };
 /// Smoothing length per particle: none (h everywhere), or porosity: h_i = h n_i^-1/2, so that
 /// h over the local particle spacing dx n^-1/2 is the same in a porous zone as in clear water

@@ -76,6 +76,13 @@ std::vector<CaseKeyDoc> numerics_keys() {
        "Layers of dummy wall particles in a tank wall; at least the kernel support of the "
        "fluid beside it, 2 h - dx / 2 (h scaled in a porous zone with h_scaling: porosity).",
        "[1, 10]"},
+      {"numerics.scheme", "choice", "-", "production",
+       "The pressure, wall and free-surface scheme (docs/decisions/0010-production-scheme.md): "
+       "production, the default; wu2020, the paper's own (Shao & Lo Laplacian, "
+       "density-invariant source, symmetric gradient); legacy, the earlier variants chosen by "
+       "numerics.pressure_gradient and the numerics.ppe scheme keys (a case that gives any of "
+       "them and no scheme runs legacy).",
+       "production, wu2020, legacy"},
       {"numerics.pressure_gradient", "choice", "-", "symmetric",
        "Discrete pressure gradient in the momentum equation.", "symmetric, difference, corrected"},
       {"numerics.ppe", "map", "-", "-", "Pressure Poisson equation.", ""},
@@ -156,13 +163,21 @@ void add_fluid_keys(std::vector<CaseKeyDoc>& k) {
   k.push_back({"fluid[].initial_velocity", "map", "-", "{type: uniform, value: [0, 0]}",
                "Initial velocity field of the region.", ""});
   k.push_back({"fluid[].initial_velocity.type", "choice", "-", "uniform",
-               "Kind of initial velocity field.", "uniform, taylor_green"});
+               "Kind of initial velocity field: uniform; taylor_green; standing_wave, the "
+               "linear standing wave's velocity when its surface is flat.",
+               "uniform, taylor_green, standing_wave"});
   k.push_back({"fluid[].initial_velocity.value", "[real, real]", "m/s", "[0, 0]",
                "Velocity of a uniform field (type uniform only).", ""});
   k.push_back({"fluid[].initial_velocity.amplitude", "real", "m/s", "1",
-               "U in u = -U cos(2 pi x/L) sin(2 pi y/L) (type taylor_green only).", ""});
+               "U in u = -U cos(2 pi x/L) sin(2 pi y/L) (type taylor_green) or A of the "
+               "standing wave.", ""});
   k.push_back({"fluid[].initial_velocity.wavelength", "real", "m", "1",
-               "L of the Taylor-Green field (type taylor_green only).", "> 0"});
+               "L of the Taylor-Green field or the standing wave's wavelength (types "
+               "taylor_green, standing_wave).", "> 0"});
+  k.push_back({"fluid[].initial_velocity.bed", "real", "m", "0",
+               "Bed level y_b of the standing wave: u = A sin(k x) cosh(k (y - y_b)), "
+               "v = -A cos(k x) sinh(k (y - y_b)), k = 2 pi / wavelength, A = amplitude (type "
+               "standing_wave only).", ""});
 }
 
 void add_wall_keys(std::vector<CaseKeyDoc>& k) {

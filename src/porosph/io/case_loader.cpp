@@ -354,6 +354,11 @@ constexpr Choices<PpeReferenceKind, 2> reference_choices() {
 constexpr Choices<SplitLevelKind, 2> split_level_choices() {
   return {{{"initial", SplitLevelKind::initial}, {"local", SplitLevelKind::local}}};
 }
+constexpr Choices<SchemeKind, 3> scheme_choices() {
+  return {{{"production", SchemeKind::production},
+           {"wu2020", SchemeKind::wu2020},
+           {"legacy", SchemeKind::legacy}}};
+}
 constexpr Choices<PressureGradientKind, 3> gradient_choices() {
   return {{{"symmetric", PressureGradientKind::symmetric},
            {"difference", PressureGradientKind::difference},
@@ -369,9 +374,10 @@ constexpr Choices<PpeSolverKind, 3> solver_choices() {
            {"bicgstab_jacobi", PpeSolverKind::bicgstab_jacobi},
            {"amg_pcg", PpeSolverKind::amg_pcg}}};
 }
-constexpr Choices<InitialVelocityKind, 2> velocity_choices() {
+constexpr Choices<InitialVelocityKind, 3> velocity_choices() {
   return {{{"uniform", InitialVelocityKind::uniform},
-           {"taylor_green", InitialVelocityKind::taylor_green}}};
+           {"taylor_green", InitialVelocityKind::taylor_green},
+           {"standing_wave", InitialVelocityKind::standing_wave}}};
 }
 constexpr Choices<PorousClosure, 3> closure_choices() {
   return {{{"wu2020", PorousClosure::wu2020},
@@ -579,6 +585,31 @@ NumericsSpec read_numerics(const MapReader& m) {
   n.pressure_gradient =
       read_choice(m, "pressure_gradient", gradient_choices(), n.pressure_gradient);
   n.ppe = read_ppe(m.map("ppe"));
+  // The scheme (docs/decisions/0010): a key of the legacy variants selects legacy, unless the
+  // case names another scheme, which these keys do not belong to.
+  const MapReader ppe = m.map("ppe");
+  const char* legacy_key = m.has("pressure_gradient") ? "pressure_gradient" : nullptr;
+  for (const char* k : {"operator", "source", "mixed_weight", "reference", "hydrostatic_split",
+                        "split_level", "split_layer"})
+    if (legacy_key == nullptr && ppe.has(k)) legacy_key = k;
+  if (m.has("scheme")) {
+    n.scheme = read_choice(m, "scheme", scheme_choices(), n.scheme);
+    if (n.scheme != SchemeKind::legacy && legacy_key != nullptr) {
+      const bool top = std::string(legacy_key) == "pressure_gradient";
+      (top ? m.field(legacy_key) : ppe.field(legacy_key))
+          .fail(fmt::format("belongs to numerics.scheme: legacy, not {}",
+                            name_of(scheme_choices(), n.scheme)));
+    }
+  } else {
+    n.scheme = legacy_key != nullptr ? SchemeKind::legacy : SchemeKind::production;
+  }
+  if (n.scheme == SchemeKind::wu2020) {
+    // The paper's scheme as it states it: Shao & Lo Laplacian, density-invariant source,
+    // symmetric gradient (paper eq. 3, 6, 16).
+    n.pressure_gradient = PressureGradientKind::symmetric;
+    n.ppe.op = PpeOperatorKind::shao_lo;
+    n.ppe.source = PpeSourceKind::density;
+  }
   n.shifting = read_shifting(m.map("shifting"));
   n.damping = read_damping(m.map("damping"));
   n.packing = read_packing(m.map("packing"));
@@ -695,6 +726,7 @@ InitialVelocitySpec read_initial_velocity(const MapReader& m) {
   } else {
     v.amplitude = m.get("amplitude", v.amplitude);
     v.wavelength = m.get("wavelength", v.wavelength);
+    if (v.kind == InitialVelocityKind::standing_wave) v.bed = m.get("bed", v.bed);
   }
   m.finish("not used with type: " + name_of(velocity_choices(), v.kind));
   return v;
@@ -1135,10 +1167,20 @@ std::string shape_yaml(const Shape& shape) {
 
 std::string fluid_yaml(const FluidRegionSpec& f) {
   const auto& v = f.initial_velocity;
-  const std::string iv = v.kind == InitialVelocityKind::uniform
-                             ? fmt::format("{{type: uniform, value: {}}}", vec_text(v.value))
-                             : fmt::format("{{type: taylor_green, amplitude: {}, wavelength: {}}}",
-                                           v.amplitude, v.wavelength);
+  std::string iv;
+  switch (v.kind) {
+    case InitialVelocityKind::uniform:
+      iv = fmt::format("{{type: uniform, value: {}}}", vec_text(v.value));
+      break;
+    case InitialVelocityKind::taylor_green:
+      iv = fmt::format("{{type: taylor_green, amplitude: {}, wavelength: {}}}", v.amplitude,
+                       v.wavelength);
+      break;
+    case InitialVelocityKind::standing_wave:
+      iv = fmt::format("{{type: standing_wave, amplitude: {}, wavelength: {}, bed: {}}}",
+                       v.amplitude, v.wavelength, v.bed);
+      break;
+  }
   return fmt::format("  - {}\n    initial_velocity: {}\n", shape_yaml(f.shape), iv);
 }
 
@@ -1189,37 +1231,51 @@ std::string head_yaml(const CaseSpec& s) {
 }
 
 std::string numerics_yaml(const NumericsSpec& n) {
+  // The legacy scheme's keys are written only for it; a legacy case writes no scheme line (its
+  // keys select it), so that checkpoints of earlier runs still resume (their fingerprint is
+  // this text).
+  const bool legacy = n.scheme == SchemeKind::legacy;
+  const std::string scheme =
+      legacy ? std::string()
+             : fmt::format("  scheme: {}\n", name_of(scheme_choices(), n.scheme));
+  const std::string gradient =
+      legacy ? fmt::format("  pressure_gradient: {}\n",
+                           name_of(gradient_choices(), n.pressure_gradient))
+             : std::string();
+  const std::string ppe_legacy =
+      legacy
+          ? fmt::format(
+                "    operator: {}\n    source: {}\n    mixed_weight: {}\n    solver: {}\n"
+                "    reference: {}\n    hydrostatic_split: {}\n    split_level: {}\n{}",
+                name_of(operator_choices(), n.ppe.op), name_of(source_choices(), n.ppe.source),
+                num(n.ppe.mixed_weight), name_of(solver_choices(), n.ppe.solver),
+                name_of(reference_choices(), n.ppe.reference), bool_text(n.ppe.hydrostatic_split),
+                name_of(split_level_choices(), n.ppe.split_level),
+                // Only the local level has a surface layer (a key the variant does not use is
+                // an error).
+                n.ppe.split_level == SplitLevelKind::local
+                    ? fmt::format("    split_layer: {}\n", num(n.ppe.split_layer))
+                    : std::string())
+          : fmt::format("    solver: {}\n", name_of(solver_choices(), n.ppe.solver));
   return fmt::format(
       "numerics:\n  dx: {}\n  h_over_dx: {}\n  kernel: {}\n  h_scaling: {}\n{}  cfl: {}\n  dt_max: {}\n"
-      "  dt_min: {}\n  free_surface_threshold: {}\n  wall_layers: {}\n  pressure_gradient: {}\n"
-      "  ppe:\n    operator: {}\n    source: {}\n    mixed_weight: {}\n    solver: {}\n    reference: {}\n    hydrostatic_split: {}\n    split_level: {}\n{}    tolerance: {}\n"
+      "  dt_min: {}\n  free_surface_threshold: {}\n  wall_layers: {}\n{}{}"
+      "  ppe:\n{}    tolerance: {}\n"
       "    max_iterations: {}\n"
       "  shifting:\n    enabled: {}\n    coefficient: {}\n"
       "  damping:\n    duration: {}\n    timescale: {}\n"
       "  packing:\n    enabled: {}\n    tolerance: {}\n    max_iterations: {}\n",
       num(n.dx), num(n.h_over_dx), name_of(kernel_choices(), n.kernel),
       name_of(h_scaling_choices(), n.h_scaling),
-      // Written only when not the default, so that earlier checkpoints still resume (their
-      // fingerprint is this text).
       n.porosity_reference == PorosityReferenceKind::point
           ? std::string()
           : fmt::format("  porosity_reference: {}\n",
                         name_of(porosity_reference_choices(), n.porosity_reference)),
-      num(n.cfl), num(n.dt_max),
-      num(n.dt_min), num(n.free_surface_threshold), n.wall_layers,
-      name_of(gradient_choices(), n.pressure_gradient), name_of(operator_choices(), n.ppe.op),
-      name_of(source_choices(), n.ppe.source),
-      num(n.ppe.mixed_weight), name_of(solver_choices(), n.ppe.solver),
-      name_of(reference_choices(), n.ppe.reference), bool_text(n.ppe.hydrostatic_split),
-      name_of(split_level_choices(), n.ppe.split_level),
-      // Only the local level has a surface layer (a key the variant does not use is an error).
-      n.ppe.split_level == SplitLevelKind::local
-          ? fmt::format("    split_layer: {}\n", num(n.ppe.split_layer))
-          : std::string(),
-      num(n.ppe.tolerance),
-      n.ppe.max_iterations, bool_text(n.shifting.enabled), num(n.shifting.coefficient),
-      num(n.damping.duration), num(n.damping.timescale), bool_text(n.packing.enabled),
-      num(n.packing.tolerance), n.packing.max_iterations);
+      num(n.cfl), num(n.dt_max), num(n.dt_min), num(n.free_surface_threshold), n.wall_layers,
+      scheme, gradient, ppe_legacy, num(n.ppe.tolerance), n.ppe.max_iterations,
+      bool_text(n.shifting.enabled), num(n.shifting.coefficient), num(n.damping.duration),
+      num(n.damping.timescale), bool_text(n.packing.enabled), num(n.packing.tolerance),
+      n.packing.max_iterations);
 }
 
 std::string tail_yaml(const CaseSpec& s) {

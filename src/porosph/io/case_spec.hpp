@@ -36,7 +36,7 @@ struct SourceRef {
   int line = 0;      ///< 1-based line in the case file (0: not from a file)
 };
 
-enum class InitialVelocityKind { uniform, taylor_green };
+enum class InitialVelocityKind { uniform, taylor_green, standing_wave };
 
 /// fluid[i].initial_velocity
 struct InitialVelocitySpec {
@@ -44,6 +44,10 @@ struct InitialVelocitySpec {
   Vec2 value{};            ///< uniform: velocity [m/s]
   Real amplitude = 1.0;    ///< taylor_green: U [m/s]
   Real wavelength = 1.0;   ///< taylor_green: L [m] (u = -U cos(2 pi x/L) sin(2 pi y/L))
+  /// standing_wave: the bed level y_b [m] of the linear standing wave's velocity at the
+  /// instant its surface is flat, u = A sin(k x) cosh(k (y - y_b)),
+  /// v = -A cos(k x) sinh(k (y - y_b)), k = 2 pi / wavelength, A = amplitude.
+  Real bed = 0.0;
 };
 
 /// fluid[i]: a region filled with fluid particles on the dx lattice.
@@ -156,6 +160,10 @@ struct NumericsSpec {
   Real dt_min = 1.0e-9;             ///< a step below this stops the run as unstable [s]
   Real free_surface_threshold = 0.9;///< free surface where rho* < threshold * n rho0
   int wall_layers = 3;              ///< layers of dummy wall particles in a tank wall
+  /// numerics.scheme; absent, production unless a legacy scheme key (pressure_gradient,
+  /// ppe.operator, ppe.source, ppe.mixed_weight, ppe.reference, ppe.hydrostatic_split,
+  /// ppe.split_level, ppe.split_layer) is given, which selects legacy.
+  SchemeKind scheme = SchemeKind::production;
   PressureGradientKind pressure_gradient = PressureGradientKind::symmetric;
   PpeSpec ppe;
   ShiftingSpec shifting;

@@ -150,7 +150,8 @@ ProjectionSolver::ProjectionSolver(SolverParams params)
       kernel_(p_.make_kernel()),
       skin_(0.5 * p_.h),
       grid_(p_.periodicity, kernel_support(kernel_) * p_.max_h_scale() + skin_),
-      ppe_solver_(p_.ppe_solver, p_.ppe_tolerance, p_.ppe_max_iterations) {
+      ppe_solver_(p_.ppe_solver, p_.ppe_tolerance, p_.ppe_max_iterations),
+      projection_(p_.ppe_solver, p_.ppe_tolerance, p_.ppe_max_iterations, kernel_, p_.dx) {
   ppe_solver_.set_amg_policy(p_.ppe_operator == PpeOperatorKind::shao_lo ? AmgPolicy::shao_lo()
                                                                           : AmgPolicy::consistent());
 }
@@ -234,8 +235,6 @@ void ProjectionSolver::predictor(ParticleStore& ps, Real dt) {
       drag_scale_[i] = 1.0 / (1.0 + dt * (a + b * norm(ps.u0[i])));
     }
     ps.u[i] = semi_implicit_drag(ps.u0[i], accel_[i], dt, a, b);
-    ps.r[i] = ps.r0[i] + dt * ps.u[i];
-    p_.periodicity.wrap(ps.r[i]);
   });
   // Damping zone of a periodic flume (physics/damping_zone.hpp): the relaxation toward the
   // inflow profile is part of the predicted velocity, so the projection makes it
@@ -247,10 +246,16 @@ void ProjectionSolver::predictor(ParticleStore& ps, Real dt) {
     for_each_particle(ps.size(), [&](std::size_t i) {
       if (ps.kind[i] != ParticleKind::fluid) return;
       ps.u[i] += relaxed_velocity(p_.damping_zone, ps.r0[i], ps.u0[i], dt) - ps.u0[i];
-      ps.r[i] = ps.r0[i] + dt * ps.u[i];
-      p_.periodicity.wrap(ps.r[i]);
     });
   }
+}
+
+void ProjectionSolver::predict_positions(ParticleStore& ps, Real dt) {
+  for_each_particle(ps.size(), [&](std::size_t i) {
+    if (ps.kind[i] != ParticleKind::fluid) return;
+    ps.r[i] = ps.r0[i] + dt * ps.u[i];
+    p_.periodicity.wrap(ps.r[i]);
+  });
   // The projection works at r*: reference density n(r*) rho0, free surface, gradient factor.
   update_porosity(ps);
 }
@@ -379,10 +384,16 @@ void ProjectionSolver::corrector(ParticleStore& ps, Real dt) {
 }
 
 void ProjectionSolver::advance_positions(ParticleStore& ps, Real dt) {
+  // The production scheme evaluates the projection at r_n, so its pressure is a force of the
+  // positions at the start of the step: r_{n+1} = r_n + dt u_{n+1} makes the step symplectic
+  // Euler, which keeps an oscillation's energy; the paper's mean of u_n and u_{n+1} with that
+  // force is the explicit Taylor step, whose standing wave grows 6-8 % a period at dt = 0.004 s
+  // (docs/decisions/0010).
+  const Real w0 = p_.scheme == SchemeKind::production ? 0.0 : 0.5;
   for_each_particle(ps.size(), [&](std::size_t i) {
     if (ps.kind[i] != ParticleKind::fluid) return;
     accel_[i] = (ps.u[i] - ps.u0[i]) / dt;
-    ps.r[i] = ps.r0[i] + 0.5 * dt * (ps.u0[i] + ps.u[i]);
+    ps.r[i] = ps.r0[i] + dt * (w0 * ps.u0[i] + (1.0 - w0) * ps.u[i]);
     p_.periodicity.wrap(ps.r[i]);
   });
   max_accel_ = max_over_fluid(ps, [&](std::size_t i) { return norm(accel_[i]); });
@@ -537,6 +548,48 @@ void ProjectionSolver::diagnostics(ParticleStore& ps, StepStats& st) {
 }
 
 StepStats ProjectionSolver::step(ParticleStore& ps, Real dt_cap, Real time) {
+  return p_.scheme == SchemeKind::production ? step_production(ps, dt_cap, time)
+                                             : step_legacy(ps, dt_cap, time);
+}
+
+StepStats ProjectionSolver::step_production(ParticleStore& ps, Real dt_cap, Real time) {
+  StepStats st;
+  if (rebuild_due_ || neighbors_stale(ps)) rebuild_neighbors(ps);
+  rebuild_due_ = false;
+  const Real dt_stable = next_dt(ps);
+  if (!(dt_stable >= p_.dt_min))
+    throw InstabilityError(dt_limit_message(ps, p_, max_accel_, dt_stable));
+  const Real dt = step_towards(dt_stable, dt_cap);
+  st.dt = dt;
+  update_porosity(ps);
+  predictor(ps, dt);
+  density_and_surface(ps, st);
+  {
+    ScopedPhase timer(timers_, Phase::ppe_solve);
+    const PairContext ctx = pair_context(ps);
+    VecD g_split = p_.gravity;
+    for (int k = 0; k < 2; ++k)
+      if (p_.periodicity.periodic[static_cast<std::size_t>(k)]) g_split[k] = 0.0;
+    const ProjectionResult res =
+        projection_.project(ps, ProjectionInput{ctx, kernel_, dt, p_.rho0, p_.dx, g_split, drag_scale_});
+    st.ppe_iterations = res.solve.iterations;
+    st.ppe_residual = res.solve.residual;
+    st.ppe_singular = res.singular;
+    st.unknowns = res.unknowns;
+    if (!res.solve.converged)
+      throw InstabilityError(ppe_failure_message(res.solve, p_, projection_.matrix(),
+                                                 projection_.rhs(), projection_.solution(),
+                                                 projection_.slot_of_row(), ps));
+  }
+  {
+    ScopedPhase timer(timers_, Phase::corrector);
+    advance_positions(ps, dt);
+  }
+  finish_step(ps, dt, time, st);
+  return st;
+}
+
+StepStats ProjectionSolver::step_legacy(ParticleStore& ps, Real dt_cap, Real time) {
   StepStats st;
   // The list (built with a skin) serves until a particle has moved half the skin; the store is
   // re-sorted by cell at each rebuild.
@@ -549,6 +602,7 @@ StepStats ProjectionSolver::step(ParticleStore& ps, Real dt_cap, Real time) {
   st.dt = dt;
   update_porosity(ps);  // n(r_n) for the drag of the predictor
   predictor(ps, dt);
+  predict_positions(ps, dt);
   density_and_surface(ps, st);
   if (p_.ppe_operator == PpeOperatorKind::consistent) {
     consistent_projection(ps, dt, st);
@@ -557,6 +611,11 @@ StepStats ProjectionSolver::step(ParticleStore& ps, Real dt_cap, Real time) {
     solve_ppe(ps, st);
     corrector(ps, dt);
   }
+  finish_step(ps, dt, time, st);
+  return st;
+}
+
+void ProjectionSolver::finish_step(ParticleStore& ps, Real dt, Real time, StepStats& st) {
   if (p_.shifting) {
     ensure_neighbors_current(ps);
     const Real u_max = max_over_fluid(ps, [&](std::size_t i) { return norm(ps.u[i]); });
@@ -577,7 +636,6 @@ StepStats ProjectionSolver::step(ParticleStore& ps, Real dt_cap, Real time) {
       drive_.update(p_.damping_zone, st.inflow.u_mean, u_channel, dt);
     }
   }
-  return st;
 }
 
 }  // namespace porosph

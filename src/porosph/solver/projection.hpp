@@ -14,6 +14,7 @@
 #include "porosph/particles/particle_store.hpp"
 #include "porosph/solver/consistent_projection.hpp"
 #include "porosph/solver/ppe.hpp"
+#include "porosph/solver/pressure_projection.hpp"
 #include "porosph/solver/solver_params.hpp"
 #include "porosph/solver/surface_level.hpp"
 
@@ -65,6 +66,7 @@ class ProjectionSolver {
   /// uninterrupted one bit for bit.
   void reset_solver_state() {
     ppe_solver_.reset_hierarchy();
+    projection_.reset();
     rebuild_due_ = true;
   }
   [[nodiscard]] const PpeSolver& ppe_solver() const { return ppe_solver_; }
@@ -93,7 +95,17 @@ class ProjectionSolver {
   void ensure_neighbors_current(const ParticleStore& ps);
   /// A particle moved more than half the skin since the list was built (or none was built).
   [[nodiscard]] bool neighbors_stale(const ParticleStore& ps) const;
+  /// u* = u + dt (forces), drag semi-implicit, the damping zone's relaxation; positions stay.
   void predictor(ParticleStore& ps, Real dt);
+  /// r* = r_n + dt u* (the legacy schemes evaluate the projection at r*).
+  void predict_positions(ParticleStore& ps, Real dt);
+  /// The production step (docs/decisions/0010): the stages at r_n.
+  StepStats step_production(ParticleStore& ps, Real dt_cap, Real time);
+  /// The legacy step (numerics.scheme legacy / wu2020): the projection at r*.
+  StepStats step_legacy(ParticleStore& ps, Real dt_cap, Real time);
+  /// The stages every scheme shares after the projection: shifting, initial damping,
+  /// diagnostics and the discharge drive.
+  void finish_step(ParticleStore& ps, Real dt, Real time, StepStats& st);
   /// Smagorinsky eddy viscosity nu_t_ at the current positions and velocities.
   void update_eddy_viscosity(const ParticleStore& ps);
   void density_and_surface(ParticleStore& ps, StepStats& st);
@@ -112,6 +124,7 @@ class ProjectionSolver {
   CellGrid grid_;
   NeighborList nl_;
   PpeSolver ppe_solver_;
+  PressureProjection projection_;  ///< the production scheme's projection stage
   PpeSystem ppe_;
   ConsistentSystem csys_;
   Eigen::VectorXd ppe_x_;

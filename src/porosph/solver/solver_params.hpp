@@ -28,6 +28,9 @@ struct SolverParams {
   Real dt_max = 1.0e-3;        ///< [s]
   Real dt_min = 1.0e-9;        ///< [s]
   Real free_surface_threshold = 0.9;
+  /// numerics.scheme. Legacy here so that a SolverParams built by hand keeps the variant its
+  /// fields name; the case loader's default is production.
+  SchemeKind scheme = SchemeKind::legacy;
   PressureGradientKind pressure_gradient = PressureGradientKind::symmetric;
   PpeOperatorKind ppe_operator = PpeOperatorKind::consistent;
   PpeSourceKind ppe_source = PpeSourceKind::density;

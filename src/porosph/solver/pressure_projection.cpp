@@ -1,0 +1,262 @@
+#include "porosph/solver/pressure_projection.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+
+namespace porosph {
+
+namespace {
+
+/// V_j = m_j / rho_j, the spatial volume of a particle (fluid: summation density; wall: its
+/// reference density n rho0, set by the density stage).
+inline Real volume_of(const ParticleStore& ps, std::size_t j) { return ps.m[j] / ps.rho[j]; }
+
+/// p_w - p_i of wall particle w seen from fluid particle i (pressure_projection.hpp):
+/// rho0 (g_s . d + a_n d . n_w), d = r_w - r_i = -r_iw.
+inline Real wall_mirror_jump(const ProjectionInput& in, const VecD& normal_w, const VecD& r_iw,
+                             Real a_n) {
+  const VecD d = -1.0 * r_iw;
+  return in.rho0 * (dot(in.gravity_split, d) + a_n * dot(d, normal_w));
+}
+
+/// a_n = v*_rest,i . n_w / (dt s_i): the normal acceleration of fluid particle i that the wall
+/// must stop. Each fluid particle's own (not a kernel average at the wall, under which an
+/// odd-even mode of the first row beside a wall goes unchecked and grows).
+inline Real normal_acceleration(const ProjectionInput& in, const VecD& rest_i, Real s_i,
+                                const VecD& normal_w) {
+  return dot(rest_i, normal_w) / (in.dt * s_i);
+}
+
+/// The fraction of a density error that the projection removes in one step
+/// (pressure_projection.hpp).
+constexpr Real kDensityRelaxation = 0.1;
+
+}  // namespace
+
+PressureProjection::PressureProjection(PpeSolverKind solver, Real tolerance, int max_iterations,
+                                       const Kernel& kernel, Real dx)
+    : solver_(solver, tolerance, max_iterations) {
+  solver_.set_amg_policy(AmgPolicy::shao_lo());
+  // sum_j W(|r_ij|) dx^2 over the square lattice of spacing dx (0.99995 for the cubic spline at
+  // h = 1.3 dx): the summation density of water at rest on the initial lattice, in rho0.
+  const Real support = kernel_support(kernel);
+  const int reach = static_cast<int>(std::ceil(support / dx));
+  lattice_sum_ = visit_kernel(kernel, [&](const auto& k) {
+    Real sum = 0;
+    for (int a = -reach; a <= reach; ++a)
+      for (int b = -reach; b <= reach; ++b) sum += k.W(dx * std::hypot(Real(a), Real(b)));
+    return sum * dx * dx;
+  });
+}
+
+void PressureProjection::assemble(const ParticleStore& ps, const ProjectionInput& in) {
+  const std::size_t n = ps.size();
+  rest_.resize(n);
+  for_each_particle(n, [&](std::size_t i) {
+    rest_[i] = ps.kind[i] == ParticleKind::fluid
+                   ? ps.u[i] - (in.drag_scale[i] * in.dt) * in.gravity_split
+                   : VecD{};
+  });
+  // Per wall particle, whether it is wet: a fluid neighbour stands at least as high as it,
+  // less half a spacing (height along -g_s), or none of its fluid neighbours is on the free
+  // surface (a lid). A dry wall particle (above the water beside it) is left out of the
+  // projection, as air would be (the renormalised gradient is exact there as at any free
+  // surface); the mirror would continue the hydrostatic field above the surface as a suction
+  // that holds water on the wall (a film).
+  wet_.assign(n, 0);
+  const Real g_norm = norm(in.gravity_split);
+  const VecD up = g_norm > 0 ? (-1.0 / g_norm) * in.gravity_split : VecD{};
+  for_each_particle(n, [&](std::size_t w) {
+      if (ps.kind[w] != ParticleKind::wall) return;
+      bool level_or_below = g_norm == 0, beside_surface = false;
+      for_each_neighbor(in.ctx, w, [&](std::size_t f, const VecD& r_wf, Real) {
+        if (ps.kind[f] != ParticleKind::fluid) return;
+        if (dot(-1.0 * r_wf, up) >= -0.5 * in.dx) level_or_below = true;
+        if (ps.surface[f]) beside_surface = true;
+      });
+      wet_[w] = level_or_below || !beside_surface ? 1 : 0;
+  });
+  row_of_.assign(n, -1);
+  slot_of_row_.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (ps.kind[i] != ParticleKind::fluid || ps.surface[i]) continue;
+    row_of_[i] = static_cast<std::int32_t>(slot_of_row_.size());
+    slot_of_row_.push_back(i);
+  }
+  const std::size_t rows = slot_of_row_.size();
+  // Row sizes: the unknown neighbours and the diagonal.
+  std::vector<Eigen::Index> start(rows + 1, 0);
+  for_each_particle(rows, [&](std::size_t row) {
+    Eigen::Index c = 1;
+    for_each_neighbor(in.ctx, slot_of_row_[row], [&](std::size_t j, const VecD&, Real) {
+      c += row_of_[j] >= 0 ? 1 : 0;
+    });
+    start[row + 1] = c;
+  });
+  for (std::size_t r = 1; r <= rows; ++r) start[r] += start[r - 1];
+  const auto n_rows = static_cast<Eigen::Index>(rows);
+  A_.resize(n_rows, n_rows);
+  A_.resizeNonZeros(start.back());
+  std::copy(start.begin(), start.end(), A_.outerIndexPtr());
+  rhs_.resize(n_rows);
+  volume_.resize(n_rows);
+  std::vector<std::uint8_t> touches_surface(rows, 0);
+  const std::vector<Real>& s = in.drag_scale;
+
+  visit_kernel(in.kernel, [&](const auto& k) {
+    for_each_particle(rows, [&](std::size_t row) {
+      const std::size_t i = slot_of_row_[row];
+      const Real V_i = volume_of(ps, i);
+      const Real k_i = ps.n[i] * s[i];
+      const Real phi_i = dot(in.gravity_split, ps.r[i]);
+      auto* cols = A_.innerIndexPtr() + start[row];
+      auto* vals = A_.valuePtr() + start[row];
+      int e = 0;
+      Real diag = 0, b = 0;
+      bool near_surface = false;
+      for_each_neighbor(in.ctx, i, [&](std::size_t j, const VecD& r_ij, Real r, Real sc) {
+        const Real F = k.F(r, sc);
+        const Real V_j = volume_of(ps, j);
+        if (ps.kind[j] == ParticleKind::wall) {
+          if (!wet_[j]) near_surface = true;
+          const Real c = V_j * 2.0 * k_i * F;
+          if (wet_[j]) {
+            // Only the wall's normal-acceleration term is left (the gravity parts of p_w and
+            // of L_k phi cancel): c_iw (p_i - p_w) moved to the right-hand side.
+            const Real a_n = normal_acceleration(in, rest_[i], s[i], ps.normal[j]);
+            b += c * in.rho0 * a_n * dot(-1.0 * r_ij, ps.normal[j]);
+          }
+          return;  // a dry wall particle stands in the air: no neighbour
+        }
+        const Real k_j = ps.n[j] * s[j];
+        const Real c = V_j * (k_i + k_j) * F;  // <= 0
+        // rho0 L_k phi and (rho0 / dt) D(n v*_rest).
+        const Real phi_j = dot(in.gravity_split, ps.r[j]);
+        b += in.rho0 * c * (phi_i - phi_j);
+        b += (in.rho0 / in.dt) * V_j *
+             dot(ps.n[j] * rest_[j] - ps.n[i] * rest_[i], F * r_ij);
+        // -V_i L_k p: diagonal -V_i c, off-diagonal V_i c.
+        diag -= V_i * c;
+        if (row_of_[j] >= 0) {
+          cols[e] = row_of_[j];
+          vals[e] = V_i * c;
+          ++e;
+        } else {
+          touches_surface[row] = 1;  // p_j = 0 on the free surface: nothing to move
+          near_surface = true;
+        }
+      });
+      cols[e] = static_cast<int>(row);
+      vals[e] = diag;
+      ++e;
+      // Columns ascending; the neighbours come nearly in column order (cell-sorted store).
+      for (int a = 1; a < e; ++a) {
+        const int col = cols[a];
+        const double val = vals[a];
+        int c = a;
+        for (; c > 0 && cols[c - 1] > col; --c) {
+          cols[c] = cols[c - 1];
+          vals[c] = vals[c - 1];
+        }
+        cols[c] = col;
+        vals[c] = val;
+      }
+      // The density error relaxes back: the density-invariant source of Shao & Lo (2003) at
+      // a fraction, on a compression anywhere and on an expansion where the support is whole
+      // (no free-surface neighbour: there a deficit of rho* is the kernel's truncation, not an
+      // expansion of the water).
+      const Real rho_ref = ps.n_ref[i] * in.rho0 * lattice_sum_;
+      if (ps.rho[i] > rho_ref || !near_surface)
+        b += kDensityRelaxation * in.rho0 * (1.0 - ps.rho[i] / rho_ref) / (in.dt * in.dt);
+      // -V_i L_k p = -V_i b.
+      rhs_[static_cast<Eigen::Index>(row)] = -V_i * b;
+      volume_[static_cast<Eigen::Index>(row)] = V_i;
+    });
+  });
+  singular_ = rows > 0 && std::none_of(touches_surface.begin(), touches_surface.end(),
+                                       [](std::uint8_t v) { return v != 0; });
+}
+
+void PressureProjection::correct(ParticleStore& ps, const ProjectionInput& in) const {
+  const std::vector<Real>& s = in.drag_scale;
+  std::vector<VecD> grad(ps.size());
+  visit_kernel(in.kernel, [&](const auto& k) {
+    for_each_particle(ps.size(), [&](std::size_t i) {
+      if (ps.kind[i] != ParticleKind::fluid) return;
+      VecD g{};
+      SymMat2 B;
+      const Real p_i = ps.p[i];
+      for_each_neighbor(in.ctx, i, [&](std::size_t j, const VecD& r_ij, Real r, Real sc) {
+        const Real F = k.F(r, sc);
+        const Real V_j = volume_of(ps, j);
+        Real dp;
+        if (ps.kind[j] == ParticleKind::wall) {
+          if (!wet_[j]) return;  // in the air: no neighbour
+          const Real a_n = normal_acceleration(in, rest_[i], s[i], ps.normal[j]);
+          dp = wall_mirror_jump(in, ps.normal[j], r_ij, a_n);
+          // With a free surface, p_w >= 0: a wall holds no suction, where air could enter
+          // (closed water has no pressure level, and no film to hold).
+          if (!singular_) dp = std::max(-p_i, dp);
+        } else {
+          dp = ps.p[j] - p_i;
+        }
+        g += (V_j * dp * F) * r_ij;
+        add_renormalisation_pair(B, V_j, F, r_ij);
+      });
+      // Renormalise where B is well conditioned (not for a nearly isolated particle).
+      if (B.det() > 0.25) g = B.solve(g);
+      grad[i] = g;
+    });
+  });
+  for_each_particle(ps.size(), [&](std::size_t i) {
+    if (ps.kind[i] != ParticleKind::fluid) return;
+    ps.u[i] -= (in.dt * s[i] / in.rho0) * grad[i];
+    ps.grad_p[i] = grad[i];
+  });
+}
+
+ProjectionResult PressureProjection::project(ParticleStore& ps, const ProjectionInput& in) {
+  assemble(ps, in);
+  const auto rows = static_cast<Eigen::Index>(slot_of_row_.size());
+  x_.resize(rows);
+  row_ids_.resize(slot_of_row_.size());
+  for (Eigen::Index r = 0; r < rows; ++r) {
+    const std::size_t i = slot_of_row_[static_cast<std::size_t>(r)];
+    x_[r] = ps.p[i];  // warm start
+    row_ids_[static_cast<std::size_t>(r)] = ps.id[i];
+  }
+  ProjectionResult res;
+  // The V-scaled matrix is symmetric: its left null vector (singular case) is the constant.
+  res.solve = solver_.solve(A_, rhs_, singular_, nullptr, true, x_, &row_ids_);
+  res.unknowns = slot_of_row_.size();
+  res.singular = singular_;
+  if (!res.solve.converged) return res;  // the caller names the failure (ps.p untouched)
+  for_each_particle(ps.size(), [&](std::size_t i) {
+    ps.p[i] = row_of_[i] >= 0 ? x_[row_of_[i]] : 0.0;
+  });
+  correct(ps, in);
+  // Wall pressures for output and probes: the mean mirror pressure of the fluid neighbours.
+  visit_kernel(in.kernel, [&](const auto& k) {
+    std::vector<Real> pw(ps.size(), 0.0);
+    for_each_particle(ps.size(), [&](std::size_t w) {
+      if (ps.kind[w] != ParticleKind::wall) return;
+      Real sum = 0, wsum = 0;
+      for_each_neighbor(in.ctx, w, [&](std::size_t i, const VecD& r_wi, Real r, Real sc) {
+        if (ps.kind[i] != ParticleKind::fluid) return;
+        const Real W = k.W(r, sc);
+        const Real a_n = normal_acceleration(in, rest_[i], in.drag_scale[i], ps.normal[w]);
+        const Real jump = wall_mirror_jump(in, ps.normal[w], -1.0 * r_wi, a_n);
+        sum += W * (wet_[w] ? (singular_ ? ps.p[i] + jump : std::max(0.0, ps.p[i] + jump)) : 0.0);
+        wsum += W;
+      });
+      pw[w] = wsum > 0 ? sum / wsum : 0.0;
+    });
+    for_each_particle(ps.size(), [&](std::size_t w) {
+      if (ps.kind[w] == ParticleKind::wall) ps.p[w] = pw[w];
+    });
+  });
+  return res;
+}
+
+}  // namespace porosph

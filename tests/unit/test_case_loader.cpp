@@ -765,6 +765,13 @@ TEST(CaseKeys, ResolvedCasesUseEveryRegistryKeyAndNoOther) {
   std::set<std::string> emitted;
   collect_paths(YAML::Load(case_to_yaml(load_case_from_string(kFullCase, "a.yaml"))), "", emitted);
   collect_paths(YAML::Load(case_to_yaml(load_case_from_string(kFlumeCase, "f.yaml"))), "", emitted);
+  // A production case (no scheme keys) writes numerics.scheme; the standing wave its bed.
+  collect_paths(YAML::Load(case_to_yaml(load_case_from_string(
+                    "numerics: {dx: 0.01}\ndomain: {min: [0, 0], max: [1, 1]}\n"
+                    "fluid: [{box: {min: [0, 0], max: [0.5, 0.5]}, initial_velocity: {type: "
+                    "standing_wave, amplitude: 0.01, wavelength: 1, bed: 0}}]\ntime: {end: 1}\n",
+                    "p.yaml"))),
+                "", emitted);
   for (const auto& p : emitted) EXPECT_NE(find_case_key(p), nullptr) << p;
   for (const auto& k : case_key_docs()) {
     EXPECT_EQ(emitted.count(k.path), 1u) << k.path << " is never written by case_to_yaml";
@@ -802,11 +809,26 @@ TEST(CaseKeys, RegistryDefaultsAreTheCaseSpecDefaults) {
       "domain: {min: [0, 0], max: [1, 1]}\nfluid: [{box: {min: [0, 0], max: [0.5, 0.5]}}]\n"
       "time: {end: 1}\n",
       "l")));
+  // The legacy scheme's keys are written for a legacy case only.
+  const YAML::Node legacy = YAML::Load(case_to_yaml(load_case_from_string(
+      "numerics: {dx: 0.01, scheme: legacy}\n"
+      "domain: {min: [0, 0], max: [1, 1]}\nfluid: [{box: {min: [0, 0], max: [0.5, 0.5]}}]\n"
+      "time: {end: 1}\n",
+      "g")));
+  const auto is_legacy_key = [](const std::string& p) {
+    for (const char* k : {"numerics.pressure_gradient", "numerics.ppe.operator",
+                          "numerics.ppe.source", "numerics.ppe.mixed_weight",
+                          "numerics.ppe.reference", "numerics.ppe.hydrostatic_split",
+                          "numerics.ppe.split_level"})
+      if (p == k) return true;
+    return false;
+  };
   int checked = 0;
   for (const auto& k : case_key_docs()) {
     // flow.* exists only in a periodic flume, numerics.ppe.split_layer only with the local level.
     const YAML::Node& resolved = k.path.rfind("flow.", 0) == 0                 ? flume
                                  : k.path == "numerics.ppe.split_layer" ? local
+                                 : is_legacy_key(k.path)                 ? legacy
                                                                         : minimal;
     if (k.type == "map" || k.default_value == "required" || k.path.find('[') != std::string::npos ||
         k.path.find('.') == std::string::npos) {

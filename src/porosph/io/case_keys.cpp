@@ -95,10 +95,12 @@ std::vector<CaseKeyDoc> numerics_keys() {
        "density, divergence, mixed"},
       {"numerics.ppe.mixed_weight", "real", "-", "0.5",
        "Weight of the density-invariant part when source is mixed (ignored otherwise).", "[0, 1]"},
-      {"numerics.ppe.solver", "choice", "-", "cg_jacobi",
+      {"numerics.ppe.solver", "choice", "-", "amg_pcg",
        "Linear solver and preconditioner: hypre BoomerAMG as the preconditioner of PCG (GMRES "
-       "for a non-symmetric system; with operator shao_lo the hierarchy is kept over steps while "
-       "it serves), or Eigen CG or BiCGSTAB with Jacobi (docs/performance.md).",
+       "for a non-symmetric system; with the production scheme and operator shao_lo the "
+       "hierarchy is kept over steps while it serves), or Eigen CG or BiCGSTAB with Jacobi "
+       "(docs/performance.md). The default is amg_pcg with numerics.scheme production and "
+       "cg_jacobi with wu2020 and legacy.",
        "cg_jacobi, bicgstab_jacobi, amg_pcg"},
       {"numerics.ppe.reference", "choice", "-", "none",
        "What the consistent projection makes divergence-free: the velocity (none), or its "
@@ -137,7 +139,9 @@ std::vector<CaseKeyDoc> numerics_keys() {
       {"numerics.damping.timescale", "real", "s", "0.02",
        "While active, velocities decay as exp(-t / timescale).", "> 0"},
       {"numerics.shifting", "map", "-", "-", "Fickian particle shifting (Lind et al. 2012).", ""},
-      {"numerics.shifting.enabled", "bool", "-", "false", "Whether particles are shifted.", ""},
+      {"numerics.shifting.enabled", "bool", "-", "true",
+       "Whether particles are shifted. The default is true with numerics.scheme production (its "
+       "shifting is part of the scheme) and false with wu2020 and legacy.", ""},
       {"numerics.shifting.coefficient", "real", "-", "2",
        "A in the shifting diffusivity D = A h |u|_max dt (ignored when disabled).", ">= 0"},
       {"numerics.packing", "map", "-", "-",

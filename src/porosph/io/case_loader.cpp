@@ -611,6 +611,12 @@ NumericsSpec read_numerics(const MapReader& m) {
     n.ppe.source = PpeSourceKind::density;
   }
   n.shifting = read_shifting(m.map("shifting"));
+  // The production scheme's PPE is an M-matrix that BoomerAMG solves in about ten iterations.
+  if (!ppe.has("solver") && n.scheme == SchemeKind::production)
+    n.ppe.solver = PpeSolverKind::amg_pcg;
+  // Shifting is part of the production scheme (docs/decisions/0010); the others shift only
+  // when asked.
+  if (!m.map("shifting").has("enabled")) n.shifting.enabled = n.scheme == SchemeKind::production;
   n.damping = read_damping(m.map("damping"));
   n.packing = read_packing(m.map("packing"));
   return n;

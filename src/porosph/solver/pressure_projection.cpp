@@ -28,26 +28,16 @@ inline Real normal_acceleration(const ProjectionInput& in, const VecD& rest_i, R
   return dot(rest_i, normal_w) / (in.dt * s_i);
 }
 
-/// The fraction of a density error that the projection removes in one step
-/// (pressure_projection.hpp).
-constexpr Real kDensityRelaxation = 0.1;
+/// The relative compression of rho* left alone, and the fraction of the rest that one step's
+/// projection removes (pressure_projection.hpp, docs/decisions/0010).
+constexpr Real kCompressionBand = 0.05;
+constexpr Real kCompressionRelaxation = 0.1;
 
 }  // namespace
 
-PressureProjection::PressureProjection(PpeSolverKind solver, Real tolerance, int max_iterations,
-                                       const Kernel& kernel, Real dx)
+PressureProjection::PressureProjection(PpeSolverKind solver, Real tolerance, int max_iterations)
     : solver_(solver, tolerance, max_iterations) {
   solver_.set_amg_policy(AmgPolicy::shao_lo());
-  // sum_j W(|r_ij|) dx^2 over the square lattice of spacing dx (0.99995 for the cubic spline at
-  // h = 1.3 dx): the summation density of water at rest on the initial lattice, in rho0.
-  const Real support = kernel_support(kernel);
-  const int reach = static_cast<int>(std::ceil(support / dx));
-  lattice_sum_ = visit_kernel(kernel, [&](const auto& k) {
-    Real sum = 0;
-    for (int a = -reach; a <= reach; ++a)
-      for (int b = -reach; b <= reach; ++b) sum += k.W(dx * std::hypot(Real(a), Real(b)));
-    return sum * dx * dx;
-  });
 }
 
 void PressureProjection::assemble(const ParticleStore& ps, const ProjectionInput& in) {
@@ -114,12 +104,12 @@ void PressureProjection::assemble(const ParticleStore& ps, const ProjectionInput
       auto* vals = A_.valuePtr() + start[row];
       int e = 0;
       Real diag = 0, b = 0;
-      bool near_surface = false;
+      bool near_porous = ps.n[i] < 1.0;
       for_each_neighbor(in.ctx, i, [&](std::size_t j, const VecD& r_ij, Real r, Real sc) {
         const Real F = k.F(r, sc);
         const Real V_j = volume_of(ps, j);
+        if (ps.n[j] < 1.0) near_porous = true;
         if (ps.kind[j] == ParticleKind::wall) {
-          if (!wet_[j]) near_surface = true;
           const Real c = V_j * 2.0 * k_i * F;
           if (wet_[j]) {
             // Only the wall's normal-acceleration term is left (the gravity parts of p_w and
@@ -144,7 +134,6 @@ void PressureProjection::assemble(const ParticleStore& ps, const ProjectionInput
           ++e;
         } else {
           touches_surface[row] = 1;  // p_j = 0 on the free surface: nothing to move
-          near_surface = true;
         }
       });
       cols[e] = static_cast<int>(row);
@@ -162,13 +151,16 @@ void PressureProjection::assemble(const ParticleStore& ps, const ProjectionInput
         cols[c] = col;
         vals[c] = val;
       }
-      // The density error relaxes back: the density-invariant source of Shao & Lo (2003) at
-      // a fraction, on a compression anywhere and on an expansion where the support is whole
-      // (no free-surface neighbour: there a deficit of rho* is the kernel's truncation, not an
-      // expansion of the water).
-      const Real rho_ref = ps.n_ref[i] * in.rho0 * lattice_sum_;
-      if (ps.rho[i] > rho_ref || !near_surface)
-        b += kDensityRelaxation * in.rho0 * (1.0 - ps.rho[i] / rho_ref) / (in.dt * in.dt);
+      // A compression beyond kCompressionBand relaxes back: the density-invariant source of
+      // Shao & Lo (2003) at the fraction kCompressionRelaxation, on the excess only (a safety
+      // net against particles driven into one another at an impact; a deficit of rho* is the
+      // kernel's truncation near a surface, and the interface packing leaves a few per cent
+      // either way, neither an error of the water).
+      // Clear water only: a zone's lattice (spacing dx / sqrt(n), h scaled) and its band have
+      // summation densities of their own.
+      const Real excess = ps.rho[i] / in.rho0 - 1.0 - kCompressionBand;
+      if (!near_porous && excess > 0.0)
+        b -= kCompressionRelaxation * in.rho0 * excess / (in.dt * in.dt);
       // -V_i L_k p = -V_i b.
       rhs_[static_cast<Eigen::Index>(row)] = -V_i * b;
       volume_[static_cast<Eigen::Index>(row)] = V_i;
@@ -204,8 +196,15 @@ void PressureProjection::correct(ParticleStore& ps, const ProjectionInput& in) c
         g += (V_j * dp * F) * r_ij;
         add_renormalisation_pair(B, V_j, F, r_ij);
       });
-      // Renormalise where B is well conditioned (not for a nearly isolated particle).
-      if (B.det() > 0.25) g = B.solve(g);
+      // Renormalise where B is well conditioned: its eigenvalues within a factor of four of
+      // each other and the smaller above 0.1 (not for a nearly isolated particle or a line of
+      // them, where B^-1 would amplify the noise). B is near I in clear water and near n I in a
+      // zone's interface band, whose particles carry m = n rho0 dx^2 (the packing), so the
+      // threshold on size stays below the least porosity the loader admits with h_scaling.
+      const Real half_trace = 0.5 * (B.xx + B.yy);
+      const Real spread = std::sqrt(std::max(0.0, half_trace * half_trace - B.det()));
+      const Real lambda_min = half_trace - spread, lambda_max = half_trace + spread;
+      if (lambda_min > 0.1 && lambda_min > 0.25 * lambda_max) g = B.solve(g);
       grad[i] = g;
     });
   });

@@ -71,8 +71,7 @@ struct ProjectionResult {
 
 class PressureProjection {
  public:
-  PressureProjection(PpeSolverKind solver, Real tolerance, int max_iterations,
-                     const Kernel& kernel, Real dx);
+  PressureProjection(PpeSolverKind solver, Real tolerance, int max_iterations);
 
   /// Solves (1), writes p into ps.p (0 on the free surface; walls: the mirror pressure seen
   /// from their nearest fluid neighbours, for output only) and v^{n+1} into ps.u, ps.grad_p.
@@ -102,7 +101,6 @@ class PressureProjection {
   Eigen::VectorXd x_;
   Eigen::VectorXd volume_;                 ///< V_i per unknown (left null vector when singular)
   bool singular_ = false;
-  Real lattice_sum_ = 1.0;  ///< rho* / rho0 of the initial square lattice (constructor)
   std::vector<VecD> rest_;                 ///< v*_rest per slot
   std::vector<std::uint8_t> wet_;          ///< wall slot below the water beside it (1) or dry
 };

@@ -151,7 +151,7 @@ ProjectionSolver::ProjectionSolver(SolverParams params)
       skin_(0.5 * p_.h),
       grid_(p_.periodicity, kernel_support(kernel_) * p_.max_h_scale() + skin_),
       ppe_solver_(p_.ppe_solver, p_.ppe_tolerance, p_.ppe_max_iterations),
-      projection_(p_.ppe_solver, p_.ppe_tolerance, p_.ppe_max_iterations, kernel_, p_.dx) {
+      projection_(p_.ppe_solver, p_.ppe_tolerance, p_.ppe_max_iterations) {
   ppe_solver_.set_amg_policy(p_.ppe_operator == PpeOperatorKind::shao_lo ? AmgPolicy::shao_lo()
                                                                           : AmgPolicy::consistent());
 }

@@ -30,13 +30,15 @@ output: {directory: out, interval: 0.01, checkpoint_interval: 0.0005}
 time: {end: 0.004}
 """
 
-# Two blocks thrown at each other at 100 m/s: the density at the contact exceeds 1.5 rho0 within
-# a few steps (cfl 1: each block moves 1.3 dx a step into the other).
+# Two blocks thrown at each other: under the paper's scheme, whose projection works at the
+# predicted positions, the density at the contact exceeds 1.5 rho0 in the first step (cfl 1:
+# each block moves 1.3 dx into the other). The production scheme stops them at the contact
+# and throws them apart instead.
 COLLIDE = """\
 name: collide
 domain: {min: [-0.1, -0.1], max: [0.3, 0.2]}
 physics: {gravity: [0, 0], density: 1000, viscosity: 1.0e-6}
-numerics: {dx: 0.01, cfl: 1.0}
+numerics: {dx: 0.01, cfl: 1.0, scheme: wu2020}
 fluid:
   - box: {min: [0, 0], max: [0.05, 0.05]}
     initial_velocity: {type: uniform, value: [100, 0]}
@@ -118,7 +120,7 @@ def test_instabilities(cli):
                    [r"step \d+ from t = [0-9.e-]+ s", r"particle id \d+ left the domain at \(",
                     r"speed [0-9.e+]+ m/s", r"last good checkpoint"]),
         "density": (COLLIDE,
-                    [r"step \d+ from t = [0-9.e-]+ s", r"density out of the sane band: particle id \d+ "
+                    [r"step 1 from t = 0 s", r"density out of the sane band: particle id \d+ "
                      r"at \(", r"rho\* = [0-9.]+ kg/m\^3"]),
         "ppe": (tank.replace("{dx: 0.01}", "{dx: 0.01, ppe: {max_iterations: 1}}"),
                 [r"step 1 from t = 0 s", r"did not converge", r"max_iterations 1\)",

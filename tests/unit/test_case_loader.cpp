@@ -173,14 +173,15 @@ TEST(CaseLoader, DefaultsWhenKeysAreAbsent) {
   EXPECT_DOUBLE_EQ(s.numerics.dt_max, 1.0e-3);
   EXPECT_DOUBLE_EQ(s.numerics.dt_min, 1.0e-9);
   EXPECT_EQ(s.numerics.wall_layers, 3);
+  EXPECT_EQ(s.numerics.scheme, SchemeKind::production);
   EXPECT_EQ(s.numerics.ppe.op, PpeOperatorKind::consistent);
   EXPECT_EQ(s.numerics.ppe.source, PpeSourceKind::divergence);
-  EXPECT_EQ(s.numerics.ppe.solver, PpeSolverKind::cg_jacobi);
+  EXPECT_EQ(s.numerics.ppe.solver, PpeSolverKind::amg_pcg);
   EXPECT_DOUBLE_EQ(s.numerics.ppe.tolerance, 1.0e-5);
   EXPECT_FALSE(s.numerics.ppe.hydrostatic_split);
   EXPECT_EQ(s.numerics.ppe.split_level, SplitLevelKind::initial);
   EXPECT_EQ(s.numerics.ppe.max_iterations, 5000);
-  EXPECT_FALSE(s.numerics.shifting.enabled);
+  EXPECT_TRUE(s.numerics.shifting.enabled);  // part of the production scheme
   EXPECT_EQ(s.output.directory, "output");
   EXPECT_DOUBLE_EQ(s.output.interval, 0.1);
   EXPECT_TRUE(s.output.vtk);

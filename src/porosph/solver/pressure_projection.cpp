@@ -37,7 +37,9 @@ constexpr Real kCompressionRelaxation = 0.1;
 
 PressureProjection::PressureProjection(PpeSolverKind solver, Real tolerance, int max_iterations)
     : solver_(solver, tolerance, max_iterations) {
-  solver_.set_amg_policy(AmgPolicy::shao_lo());
+  // A fresh hierarchy every solve: a step then depends on the particles alone, so that a run
+  // resumed from a checkpoint repeats the straight one bit for bit.
+  solver_.set_amg_policy(AmgPolicy{false, true, 0.1});
 }
 
 void PressureProjection::assemble(const ParticleStore& ps, const ProjectionInput& in) {

@@ -125,9 +125,63 @@ def post_porous_dambreak(case, run_dir, case_dir):
     return PostResult(metrics, [png], [csv_path])
 
 
+def post_dambreak_dualsphysics(case, run_dir, case_dir):
+    """Surge front of the 4 m x 3 m dam break against DualSPHysics 5.4 at the same dx
+    (shared/validation/dambreak, code to code): the relative difference at each of its times."""
+    import numpy as np  # Debian's python3-numpy
+
+    target = case.options.get("max_rel_difference", 0.02)
+    ref_path = dambreak.DEFAULT_REFERENCE_DIR / "dualsphysics54_dambreak_4x3_dp001_front.csv"
+    ref = np.genfromtxt(ref_path, delimiter=",", names=True)
+    series = dambreak.front_series(run_dir, dx=case.options.get("dx", 0.01), x_wall=0.0)
+    rows, worst = [], 0.0
+    for t_ref, x_ref in zip(ref["t_s"], ref["front_x_m"]):
+        if t_ref <= 0:
+            continue
+        k = np.flatnonzero(np.isclose(series.t, t_ref, atol=1e-6))
+        if k.size == 0:
+            rows.append((t_ref, x_ref, float("nan"), float("nan")))
+            worst = float("inf")
+            continue
+        x = float(series.z[k[0]])
+        rel = abs(x - x_ref) / x_ref
+        worst = max(worst, rel)
+        rows.append((t_ref, x_ref, x, rel))
+    csv_path = case_dir / f"{case.name}_errors.csv"
+    with open(csv_path, "w") as f:
+        f.write("t_s,front_dualsphysics_m,front_porosph_m,rel_difference\n")
+        for r in rows:
+            f.write(f"{r[0]:.4f},{r[1]:.4f},{r[2]:.4f},{r[3]:.5f}\n")
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    png = case_dir / f"{case.name}.png"
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.plot(ref["t_s"], ref["front_x_m"], "ks", label="DualSPHysics 5.4, dp = 0.01 m")
+    ax.plot(series.t, series.z, "r-", label="porosph")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("front x [m]")
+    ax.legend()
+    ax.set_title(f"{case.name}: surge front, code to code")
+    fig.tight_layout()
+    fig.savefig(png, dpi=100)
+    plt.close(fig)
+    for r in rows:
+        print(f"  t = {r[0]:.2f} s: DualSPHysics {r[1]:.4f} m, porosph {r[2]:.4f} m ({100 * r[3]:.2f} %)")
+    metrics = [Metric(f"max rel. front difference vs DualSPHysics ({len(rows)} times)",
+                      _pct(worst), f"< {_pct(target)}", worst < target)]
+    return PostResult(metrics, [png], [csv_path])
+
+
 # --- the list of cases ----------------------------------------------------------------------------
 
 CASES = [
+    ValidationCase(
+        "dambreak_4x3", "cases/dambreak_4x3.yaml", post_dambreak_dualsphysics,
+        "Dam break 1 m x 2 m in a 4 m x 3 m tank, dx = 0.01 m (20,000 fluid particles): surge "
+        "front vs DualSPHysics 5.4 at t = 0.05 ... 0.5 s (code to code)",
+        {"max_rel_difference": 0.02, "dx": 0.01},
+    ),
     ValidationCase(
         "dambreak_fine", "cases/dambreak_fine.yaml", post_dambreak,
         "Dam break a = 0.146 m, dx = a/40: surge front vs Koshizuka & Oka (1996), Martin & Moyce (1952)",

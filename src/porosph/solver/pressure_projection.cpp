@@ -69,6 +69,29 @@ void PressureProjection::assemble(const ParticleStore& ps, const ProjectionInput
       });
       wet_[w] = level_or_below || !beside_surface ? 1 : 0;
   });
+  // The pressure of a free-surface particle: the hydrostatic pressure of the half spacing of
+  // water between it and the surface along its outward normal n_s (the particle's volume
+  // reaches dx / 2 beyond it), rho0 max(0, -g_s . n_s) dx / 2; 0 where the surface faces down
+  // or sideways. Then still water carries rho0 g H at its bed, H the depth of the water's
+  // volume, not of its top particles. n_s = -grad C / |grad C|, C = sum_j V0_j W_ij over
+  // fluid and wet walls with the reference volumes V0_j = m_j / (n_j rho0) (the same for fluid
+  // and wall particles of one lattice, so that a flat surface's normal is exactly vertical
+  // beside a wall too).
+  surface_p_.assign(n, 0.0);
+  visit_kernel(in.kernel, [&](const auto& k) {
+    for_each_particle(n, [&](std::size_t i) {
+      if (ps.kind[i] != ParticleKind::fluid || !ps.surface[i]) return;
+      VecD grad_c{};
+      for_each_neighbor(in.ctx, i, [&](std::size_t j, const VecD& r_ij, Real r, Real sc) {
+        if (ps.kind[j] == ParticleKind::wall && !wet_[j]) return;
+        grad_c += (ps.m[j] / (ps.n[j] * in.rho0) * k.F(r, sc)) * r_ij;
+      });
+      const Real len = norm(grad_c);
+      if (len == 0) return;
+      const VecD n_s = (-1.0 / len) * grad_c;
+      surface_p_[i] = in.rho0 * std::max(0.0, -dot(in.gravity_split, n_s)) * 0.5 * in.dx;
+    });
+  });
   row_of_.assign(n, -1);
   slot_of_row_.clear();
   for (std::size_t i = 0; i < n; ++i) {
@@ -105,7 +128,7 @@ void PressureProjection::assemble(const ParticleStore& ps, const ProjectionInput
       auto* cols = A_.innerIndexPtr() + start[row];
       auto* vals = A_.valuePtr() + start[row];
       int e = 0;
-      Real diag = 0, b = 0;
+      Real diag = 0, b = 0, known = 0;
       bool near_porous = ps.n[i] < 1.0;
       for_each_neighbor(in.ctx, i, [&](std::size_t j, const VecD& r_ij, Real r, Real sc) {
         const Real F = k.F(r, sc);
@@ -135,7 +158,8 @@ void PressureProjection::assemble(const ParticleStore& ps, const ProjectionInput
           vals[e] = V_i * c;
           ++e;
         } else {
-          touches_surface[row] = 1;  // p_j = 0 on the free surface: nothing to move
+          touches_surface[row] = 1;  // a free-surface neighbour: its known p_j to the right
+          known += V_i * c * surface_p_[j];
         }
       });
       cols[e] = static_cast<int>(row);
@@ -164,7 +188,7 @@ void PressureProjection::assemble(const ParticleStore& ps, const ProjectionInput
       if (!near_porous && excess > 0.0)
         b -= kCompressionRelaxation * in.rho0 * excess / (in.dt * in.dt);
       // -V_i L_k p = -V_i b.
-      rhs_[static_cast<Eigen::Index>(row)] = -V_i * b;
+      rhs_[static_cast<Eigen::Index>(row)] = -V_i * b - known;
       volume_[static_cast<Eigen::Index>(row)] = V_i;
     });
   });
@@ -234,7 +258,7 @@ ProjectionResult PressureProjection::project(ParticleStore& ps, const Projection
   res.singular = singular_;
   if (!res.solve.converged) return res;  // the caller names the failure (ps.p untouched)
   for_each_particle(ps.size(), [&](std::size_t i) {
-    ps.p[i] = row_of_[i] >= 0 ? x_[row_of_[i]] : 0.0;
+    ps.p[i] = row_of_[i] >= 0 ? x_[row_of_[i]] : surface_p_[i];
   });
   correct(ps, in);
   // Wall pressures for output and probes: the mean mirror pressure of the fluid neighbours.

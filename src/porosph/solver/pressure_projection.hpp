@@ -17,7 +17,9 @@
 // Gravity enters (1) as the discrete Laplacian of its potential, not as the divergence of a
 // force: then the hydrostatic field p = rho0 (phi - phi_surface) solves (1) exactly on any
 // particle set at rest, and with the renormalised gradient G below (exact for linear fields)
-// it balances gravity exactly: water at rest stays at rest to round-off.
+// it balances gravity exactly: water at rest stays at rest to round-off. A free-surface
+// particle holds p_s = rho0 max(0, -g_s . n_s) dx / 2 (n_s its outward normal), the water of
+// its own half spacing above it, so that the bed of still water carries rho0 g H.
 //
 // Walls (dummy particles) carry the Neumann condition of the projection pairwise: seen from
 // fluid particle i, wall particle w holds
@@ -102,6 +104,7 @@ class PressureProjection {
   Eigen::VectorXd volume_;                 ///< V_i per unknown (left null vector when singular)
   bool singular_ = false;
   std::vector<VecD> rest_;                 ///< v*_rest per slot
+  std::vector<Real> surface_p_;            ///< known pressure of a free-surface slot [Pa]
   std::vector<std::uint8_t> wet_;          ///< wall slot below the water beside it (1) or dry
 };
 

@@ -32,6 +32,9 @@ inline Real normal_acceleration(const ProjectionInput& in, const VecD& rest_i, R
 /// projection removes (pressure_projection.hpp, docs/decisions/0010).
 constexpr Real kCompressionBand = 0.05;
 constexpr Real kCompressionRelaxation = 0.1;
+/// The fraction of its deviation from its neighbours' mean velocity that a free-surface
+/// particle loses a step (PressureProjection::correct).
+constexpr Real kSurfaceFilter = 0.1;
 
 }  // namespace
 
@@ -238,6 +241,31 @@ void PressureProjection::correct(ParticleStore& ps, const ProjectionInput& in) c
     if (ps.kind[i] != ParticleKind::fluid) return;
     ps.u[i] -= (in.dt * s[i] / in.rho0) * grad[i];
     ps.grad_p[i] = grad[i];
+  });
+  // A free-surface particle holds a known pressure, so the projection does not tie its
+  // velocity to the water below it: a surface particle raised above its neighbours raises the
+  // pressure under it and is pushed on (an odd-even mode of the surface row that grows by e in
+  // about a second in still water). Its velocity relaxes toward the kernel mean of its fluid
+  // neighbours' by the fraction kSurfaceFilter a step; a smooth surface motion (a wave, a
+  // jet) is its neighbours' own and keeps it.
+  std::vector<VecD> mean(ps.size());
+  visit_kernel(in.kernel, [&](const auto& k) {
+    for_each_particle(ps.size(), [&](std::size_t i) {
+      if (ps.kind[i] != ParticleKind::fluid || !ps.surface[i]) return;
+      VecD sum = k.W(0.0, in.ctx.s(i)) * ps.u[i];
+      Real wsum = k.W(0.0, in.ctx.s(i));
+      for_each_neighbor(in.ctx, i, [&](std::size_t j, const VecD&, Real r, Real sc) {
+        if (ps.kind[j] != ParticleKind::fluid) return;
+        const Real W = k.W(r, sc);
+        sum += W * ps.u[j];
+        wsum += W;
+      });
+      mean[i] = sum / wsum;
+    });
+  });
+  for_each_particle(ps.size(), [&](std::size_t i) {
+    if (ps.kind[i] == ParticleKind::fluid && ps.surface[i])
+      ps.u[i] += kSurfaceFilter * (mean[i] - ps.u[i]);
   });
 }
 

@@ -3,6 +3,7 @@
 // message naming the file, line and key path, and the registry, the loader and
 // docs/case-format.md agree.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
@@ -528,6 +529,31 @@ const BadCase kBadCases[] = {
      "needs at least 3 vertices, got 2", 6},
     {"polygon_zero_area", MIN_CASE "walls:\n  - polygon: [[0, 0], [0.5, 0.5], [1, 1]]\n",
      "walls[0].polygon", "zero area", 6},
+    // A bow-tie (non-zero area, so not caught as degenerate): edge 0 crosses edge 2, whose
+    // first vertex is on line 8.
+    {"polygon_bow_tie",
+     MIN_NUMERICS MIN_DOMAIN MIN_TIME
+     "fluid:\n  - polygon:\n    - [0, 0]\n    - [0.4, 0.4]\n    - [0.4, 0]\n    - [0, 0.2]\n",
+     "fluid[0].polygon",
+     "is not a simple polygon: edges [0]-[1] ([0, 0] to [0.4, 0.4]) and [2]-[3] ([0.4, 0] to "
+     "[0, 0.2]) cross at [0.13333333333333333, 0.13333333333333333]",
+     8},
+    {"polygon_repeated_vertex",
+     MIN_CASE "walls:\n  - polygon: [[0.6, 0.6], [0.9, 0.6], [0.75, 0.7], [0.9, 0.9], [0.6, 0.9], "
+              "[0.75, 0.7]]\n",
+     "walls[0].polygon", "vertex [5] repeats vertex [2] [0.75, 0.7]", 6},
+    {"polygon_vertex_on_edge",
+     MIN_CASE "porous:\n  - polygon: [[0.6, 0.6], [0.9, 0.6], [0.9, 0.9], [0.75, 0.6], [0.6, 0.9]]\n"
+              "    porosity: 0.4\n    d50: 0.01\n",
+     "porous[0].polygon",
+     "edges [0]-[1] ([0.6, 0.6] to [0.9, 0.6]) and [2]-[3] ([0.9, 0.9] to [0.75, 0.6]) touch at "
+     "[0.75, 0.6]",
+     6},
+    {"polygon_folds_back",
+     MIN_CASE "porous:\n  - {polygon: [[0.6, 0.6], [0.9, 0.6], [0.8, 0.6], [0.8, 0.9]], "
+              "porosity: 0.4, d50: 0.01}\n",
+     "porous[0].polygon", "edges [0]-[1] ([0.6, 0.6] to [0.9, 0.6]) and [1]-[2] ([0.9, 0.6] to "
+     "[0.8, 0.6]) overlap up to [0.8, 0.6]", 6},
     {"polygon_vertex_bad", MIN_CASE "walls:\n  - polygon: [[0, 0], [1, 0], 7]\n",
      "walls[0].polygon[2]", "expected a list of 2 numbers", 6},
     {"fluid_outside_domain",
@@ -630,6 +656,35 @@ TEST(CaseLoader, MessageFormatIsFileLineKeyReason) {
                                               "porous:\n  - {box: {min: [0, 0], max: [1, 1]}, "
                                               "porosity: 1.5, d50: 0.01}\n");
   EXPECT_EQ(msg, "case.yaml:6: porous[0].porosity: must be in (0, 1], got 1.5");
+}
+
+TEST(CaseLoader, SimpleNonConvexPolygonsAreAccepted) {
+  // an L, and a comb whose teeth come within 2e-6 m of each other
+  std::string comb = "[[0.1, 0.1], [0.9, 0.1]";
+  for (int k = 4; k >= 0; --k) {
+    const double x = 0.1 + 0.16 * k;
+    comb += fmt::format(", [{}, 0.9], [{}, 0.2]", x + 0.16 - 1e-6, x + 1e-6);
+  }
+  comb += ", [0.1, 0.9]]";
+  const CaseSpec s = load_case_from_string(
+      MIN_CASE "walls:\n  - polygon: [[0.6, 0.6], [0.9, 0.6], [0.9, 0.7], [0.7, 0.7], [0.7, 0.9], "
+               "[0.6, 0.9]]\n"
+               "porous:\n  - {polygon: " + comb + ", porosity: 0.4, d50: 0.01}\n",
+      "x.yaml");
+  ASSERT_EQ(s.porous.size(), 1u);
+  EXPECT_EQ(std::get<PolygonShape>(s.porous[0].shape).vertices.size(), 13u);
+}
+
+TEST(CaseLoader, PolygonWithTooManyVerticesIsRefusedBeforeItsChecks) {
+  std::string poly = "[";
+  for (int k = 0; k < 10001; ++k) {
+    const double a = 2 * kPi * k / 10001;
+    poly += fmt::format("{}[{}, {}]", k ? ", " : "", 0.5 + 0.4 * std::cos(a), 0.5 + 0.4 * std::sin(a));
+  }
+  poly += "]";
+  const std::string msg = test::case_error_of(MIN_CASE "walls:\n  - polygon: " + poly + "\n");
+  EXPECT_EQ(msg, "case.yaml:6: walls[0].polygon: a polygon may have at most 10000 vertices, got "
+                 "10001");
 }
 
 TEST(CaseLoader, OverlappingZonesWithEqualParametersAreAllowed) {

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -459,8 +460,91 @@ std::array<Vec2, 2> bounds_of(const std::vector<Vec2>& v) {
   return b;
 }
 
+/// Twice the signed area of the triangle a, b, c: > 0 when c lies left of a -> b, 0 collinear.
+Real orient(const Vec2& a, const Vec2& b, const Vec2& c) {
+  return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+}
+
+/// For c collinear with a-b: whether it lies on the closed segment.
+bool on_segment(const Vec2& a, const Vec2& b, const Vec2& c) {
+  return std::min(a[0], b[0]) <= c[0] && c[0] <= std::max(a[0], b[0]) &&
+         std::min(a[1], b[1]) <= c[1] && c[1] <= std::max(a[1], b[1]);
+}
+
+/// Where the closed segments p0-p1 and q0-q1 meet, if they do; `crossing`: at a point inside
+/// both (else one touches the other with an end).
+struct Contact {
+  Vec2 at;
+  bool crossing;
+};
+
+std::optional<Contact> segments_meet(const Vec2& p0, const Vec2& p1, const Vec2& q0,
+                                     const Vec2& q1) {
+  const Real d0 = orient(q0, q1, p0), d1 = orient(q0, q1, p1);
+  const Real e0 = orient(p0, p1, q0), e1 = orient(p0, p1, q1);
+  if (((d0 > 0 && d1 < 0) || (d0 < 0 && d1 > 0)) && ((e0 > 0 && e1 < 0) || (e0 < 0 && e1 > 0)))
+    return Contact{p0 + (d0 / (d0 - d1)) * (p1 - p0), true};
+  if (d0 == 0 && on_segment(q0, q1, p0)) return Contact{p0, false};
+  if (d1 == 0 && on_segment(q0, q1, p1)) return Contact{p1, false};
+  if (e0 == 0 && on_segment(p0, p1, q0)) return Contact{q0, false};
+  if (e1 == 0 && on_segment(p0, p1, q1)) return Contact{q1, false};
+  return std::nullopt;
+}
+
+/// The fill (even-odd rule), the porous outline and the normals of a wall all assume that the
+/// outline goes round once: the checks are O(n^2) in the vertices, hence the limit.
+constexpr std::size_t kMaxPolygonVertices = 10000;
+
+/// Refuses a polygon that is not simple: a vertex given twice, two edges that cross or touch
+/// (other than consecutive edges at their common vertex), or an edge that folds back over the
+/// one before it. Edge k runs from vertex k to vertex k + 1 (the last back to vertex 0).
+void check_simple(const Field& f, const std::vector<Vec2>& v) {
+  const std::size_t n = v.size();
+  const auto line_at = [&](std::size_t k) { return line_of(f.node[k]); };
+  const auto edge_text = [&](std::size_t k) {
+    return fmt::format("[{}]-[{}] ({} to {})", k, (k + 1) % n, vec_text(v[k]),
+                       vec_text(v[(k + 1) % n]));
+  };
+  for (std::size_t j = 1; j < n; ++j) {
+    for (std::size_t i = 0; i < j; ++i) {
+      if (v[i].c != v[j].c) continue;
+      fail_at(f.ctx, line_at(j), f.path,
+              fmt::format("is not a simple polygon: vertex [{}] repeats vertex [{}] {}; the "
+                          "outline must go round once without touching itself",
+                          j, i, vec_text(v[j])));
+    }
+  }
+  for (std::size_t j = 1; j < n; ++j) {
+    for (std::size_t i = 0; i < j; ++i) {
+      const bool follows = j == i + 1 || (i == 0 && j == n - 1);
+      const Vec2 &a = v[i], &b = v[(i + 1) % n], &c = v[j], &d = v[(j + 1) % n];
+      std::optional<Contact> at;
+      if (!follows) {
+        at = segments_meet(a, b, c, d);
+      } else {
+        // consecutive edges share one vertex; they overlap only if the second folds back
+        const Vec2& s = j == i + 1 ? b : a;  // the shared vertex
+        const Vec2& p = j == i + 1 ? a : b;  // the other end of edge i
+        const Vec2& q = j == i + 1 ? d : c;  // the other end of edge j
+        if (orient(p, s, q) == 0 && dot(p - s, q - s) > 0)
+          at = Contact{norm2(p - s) < norm2(q - s) ? p : q, false};
+      }
+      if (!at) continue;
+      const char* how = follows ? "overlap up to" : at->crossing ? "cross at" : "touch at";
+      fail_at(f.ctx, line_at(j), f.path,
+              fmt::format("is not a simple polygon: edges {} and {} {} {}; the outline must go "
+                          "round once without crossing or touching itself",
+                          edge_text(i), edge_text(j), how, vec_text(at->at)));
+    }
+  }
+}
+
 PolygonShape read_polygon(const Field& f) {
   if (!f.node.IsSequence()) f.fail("expected a list of [x, y] vertices, got " + describe(f.node));
+  if (f.node.size() > kMaxPolygonVertices) {
+    f.fail(fmt::format("a polygon may have at most {} vertices, got {}", kMaxPolygonVertices,
+                       f.node.size()));
+  }
   PolygonShape poly;
   for (std::size_t i = 0; i < f.node.size(); ++i) decode(item(f, i), poly.vertices.emplace_back());
   if (poly.vertices.size() < 3) {
@@ -471,6 +555,7 @@ PolygonShape read_polygon(const Field& f) {
   if (!(std::abs(signed_area(poly.vertices)) > 1e-12 * scale) || scale <= 0) {
     f.fail("polygon has zero area");
   }
+  check_simple(f, poly.vertices);
   return poly;
 }
 

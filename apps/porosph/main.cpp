@@ -9,7 +9,10 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <optional>
+#include <string>
 
+#include "porosph/app/footprint.hpp"
 #include "porosph/app/runner.hpp"
 #include "porosph/app/simulation.hpp"
 #include "porosph/core/error.hpp"
@@ -18,8 +21,43 @@
 
 namespace {
 
-int check_case(const std::string& file) {
+/// The limits of the command line: --max-memory as text (parsed here, so that a bad size is an
+/// InputError naming the option), --max-particles as given.
+struct LimitArgs {
+  std::string max_memory;
+  double max_particles = 0;
+
+  [[nodiscard]] porosph::ResourceLimits resolve() const {
+    porosph::ResourceLimits l;
+    if (!max_memory.empty()) l.max_bytes = porosph::parse_byte_size(max_memory, "--max-memory");
+    if (max_particles > 0) l.max_particles = max_particles;
+    return l;
+  }
+};
+
+void add_limit_options(CLI::App* cmd, LimitArgs& args) {
+  cmd->add_option("--max-memory", args.max_memory,
+                  "refuse a case whose estimated memory exceeds this (4G, 512M; default: the "
+                  "memory available, docs/reliability.md)");
+  cmd->add_option("--max-particles", args.max_particles,
+                  "refuse a case whose estimated particle count exceeds this")
+      ->check(CLI::PositiveNumber);
+}
+
+int check_case(const std::string& file, const porosph::ResourceLimits& limits) {
   const porosph::CaseSpec spec = porosph::load_case(file);
+  // Before any particle is placed: a case that would not fit is refused here.
+  const porosph::Footprint f = porosph::estimate_footprint(spec);
+  porosph::check_footprint(spec, f, limits);
+  const std::optional<porosph::MemoryRoom> room = porosph::memory_limit(limits);
+  fmt::print("{}: estimated before filling: {} fluid, {} wall particles; memory of a run {} "
+             "(limit {})\n",
+             file,
+             porosph::count_text(std::round(f.particles.fluid)),
+             porosph::count_text(std::round(f.particles.wall)), porosph::bytes_text(f.bytes),
+             room ? fmt::format("{}, {}", porosph::bytes_text(room->bytes), room->source)
+                  : std::string("unknown: no /proc/meminfo"));
+  std::fflush(stdout);
   const porosph::ParticleStore ps = porosph::particles_from_case(spec);
   fmt::print("{}: valid case '{}'\n  fluid particles: {}\n  wall particles:  {}\n  dx = {:.6g} m, "
              "h = {:.6g} m, end time {:.6g} s\n",
@@ -80,9 +118,12 @@ int main(int argc, char** argv) {
                    "may change its physics, numerics, probes and output, not its particles")
       ->excludes(resume_opt);
   run_cmd->add_flag("--quiet", opt.quiet, "no progress display");
+  LimitArgs limit_args;
+  add_limit_options(run_cmd, limit_args);
 
   auto* check_cmd = app.add_subcommand("check", "validate a case and print its particle counts");
   check_cmd->add_option("case", case_file, "case file (YAML)")->required();
+  add_limit_options(check_cmd, limit_args);
 
   try {
     app.parse(argc, argv);
@@ -92,7 +133,8 @@ int main(int argc, char** argv) {
   if (end_time > 0) opt.end_time = end_time;
 
   try {
-    if (*check_cmd) return check_case(case_file);
+    opt.limits = limit_args.resolve();
+    if (*check_cmd) return check_case(case_file, opt.limits);
     return run(case_file, opt);
   } catch (const porosph::Error& e) {
     fmt::print(stderr, "porosph: error: {}\n", e.what());

@@ -22,5 +22,5 @@ target_link_libraries(porosph_solver PRIVATE ${HYPRE_LIBRARY} MPI::MPI_CXX)
 porosph_module(io SOURCES io/case_loader.cpp io/case_keys.cpp io/vtk_writer.cpp io/vti_writer.cpp io/csv_writer.cpp
                           io/atomic_file.cpp io/checkpoint.cpp
                DEPS porosph_particles yaml-cpp)
-porosph_module(app SOURCES app/geometry.cpp app/simulation.cpp app/runner.cpp app/probes.cpp app/grid_output.cpp
+porosph_module(app SOURCES app/geometry.cpp app/footprint.cpp app/simulation.cpp app/runner.cpp app/probes.cpp app/grid_output.cpp
                DEPS porosph_solver porosph_io)

@@ -26,12 +26,72 @@ bool polygon_contains(const PolygonShape& poly, const Vec2& p) {
   return inside;
 }
 
-/// Number of lattice cells of size `spacing` that fit in `length` (tolerant to round-off).
-long cells_along(Real length, Real spacing) {
-  return std::max(0L, static_cast<long>(std::floor(length / spacing + 1e-9)));
+/// Twice the signed area of the triangle a, b, c: > 0 when c lies left of a -> b.
+Real orient(const Vec2& a, const Vec2& b, const Vec2& c) {
+  return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+}
+
+std::vector<Vec2> outline(const Shape& s) {
+  if (const auto* b = std::get_if<BoxShape>(&s))
+    return {b->lo, Vec2{{b->hi[0], b->lo[1]}}, b->hi, Vec2{{b->lo[0], b->hi[1]}}};
+  return std::get<PolygonShape>(s).vertices;
+}
+
+Real signed_area(const std::vector<Vec2>& v) {
+  Real a2 = 0;
+  for (std::size_t i = 0, j = v.size() - 1; i < v.size(); j = i++)
+    a2 += v[j][0] * v[i][1] - v[i][0] * v[j][1];
+  return 0.5 * a2;
+}
+
+/// The outline counter-clockwise if the polygon is convex (every turn the same way), else empty.
+std::vector<Vec2> convex_ccw(const Shape& s) {
+  std::vector<Vec2> v = outline(s);
+  if (signed_area(v) < 0) std::reverse(v.begin(), v.end());
+  const std::size_t n = v.size();
+  for (std::size_t i = 0; i < n; ++i)
+    if (orient(v[i], v[(i + 1) % n], v[(i + 2) % n]) < 0) return {};
+  return v;
+}
+
+/// Sutherland-Hodgman: `subject` (any simple polygon) clipped by the convex counter-clockwise
+/// polygon `clip`; the result may have degenerate edges, its area is that of the intersection.
+std::vector<Vec2> clip_by_convex(std::vector<Vec2> subject, const std::vector<Vec2>& clip) {
+  for (std::size_t e = 0; e < clip.size() && !subject.empty(); ++e) {
+    const Vec2& c0 = clip[e];
+    const Vec2& c1 = clip[(e + 1) % clip.size()];
+    std::vector<Vec2> out;
+    for (std::size_t i = 0; i < subject.size(); ++i) {
+      const Vec2& p = subject[i];
+      const Vec2& q = subject[(i + 1) % subject.size()];
+      const Real dp = orient(c0, c1, p), dq = orient(c0, c1, q);
+      if (dp >= 0) out.push_back(p);
+      if ((dp >= 0) != (dq >= 0)) out.push_back(p + (dp / (dp - dq)) * (q - p));
+    }
+    subject = std::move(out);
+  }
+  return subject;
 }
 
 }  // namespace
+
+Real cells_along(Real length, Real spacing) {
+  return std::max(0.0, std::floor(length / spacing + 1e-9));
+}
+
+Real shape_area(const Shape& s) { return std::abs(signed_area(outline(s))); }
+
+std::optional<Real> intersection_area(const Shape& a, const Shape& b) {
+  const std::vector<Vec2> cb = convex_ccw(b);
+  if (!cb.empty()) {
+    const std::vector<Vec2> r = clip_by_convex(outline(a), cb);
+    return r.size() < 3 ? 0.0 : std::abs(signed_area(r));
+  }
+  const std::vector<Vec2> ca = convex_ccw(a);
+  if (ca.empty()) return std::nullopt;
+  const std::vector<Vec2> r = clip_by_convex(outline(b), ca);
+  return r.size() < 3 ? 0.0 : std::abs(signed_area(r));
+}
 
 bool shape_contains(const Shape& s, const Vec2& p) {
   if (const auto* b = std::get_if<BoxShape>(&s))
@@ -54,8 +114,8 @@ BoxShape shape_bounds(const Shape& s) {
 
 std::vector<Vec2> fill_shape(const Shape& s, Real spacing) {
   const BoxShape b = shape_bounds(s);
-  const long nx = cells_along(b.hi[0] - b.lo[0], spacing);
-  const long ny = cells_along(b.hi[1] - b.lo[1], spacing);
+  const auto nx = static_cast<long>(cells_along(b.hi[0] - b.lo[0], spacing));
+  const auto ny = static_cast<long>(cells_along(b.hi[1] - b.lo[1], spacing));
   std::vector<Vec2> pts;
   pts.reserve(static_cast<std::size_t>(nx * ny));
   for (long j = 0; j < ny; ++j) {
@@ -127,19 +187,7 @@ std::vector<WallPoint> wall_particles(const WallRegionSpec& w, Real dx, int laye
     return out;
   }
   const BoxShape in = std::get<BoxShape>(w.shape);
-  const Real t = dx * layers;
-  const Real xl = in.lo[0] - (w.left ? t : 0.0);
-  const Real xr = in.hi[0] + (w.right ? t : 0.0);
-  struct Part {
-    BoxShape box;
-    bool horizontal;  // bottom/top: normal from y, corners from x too
-    Real ny;
-  };
-  std::vector<Part> parts;
-  if (w.bottom) parts.push_back({{{{xl, in.lo[1] - t}}, {{xr, in.lo[1]}}}, true, 1.0});
-  if (w.top) parts.push_back({{{{xl, in.hi[1]}}, {{xr, in.hi[1] + t}}}, true, -1.0});
-  if (w.left) parts.push_back({{{{in.lo[0] - t, in.lo[1]}}, {{in.lo[0], in.hi[1]}}}, false, 0.0});
-  if (w.right) parts.push_back({{{{in.hi[0], in.lo[1]}}, {{in.hi[0] + t, in.hi[1]}}}, false, 0.0});
+  const std::vector<TankPart> parts = tank_parts(w, dx, layers);
   for (const auto& part : parts) {
     for (const auto& x : fill_shape(part.box, dx)) {
       // x-component: into the tank where the particle lies left or right of the inner box.
@@ -148,6 +196,19 @@ std::vector<WallPoint> wall_particles(const WallRegionSpec& w, Real dx, int laye
     }
   }
   return out;
+}
+
+std::vector<TankPart> tank_parts(const WallRegionSpec& w, Real dx, int layers) {
+  const BoxShape in = std::get<BoxShape>(w.shape);
+  const Real t = dx * layers;
+  const Real xl = in.lo[0] - (w.left ? t : 0.0);
+  const Real xr = in.hi[0] + (w.right ? t : 0.0);
+  std::vector<TankPart> parts;
+  if (w.bottom) parts.push_back({{{{xl, in.lo[1] - t}}, {{xr, in.lo[1]}}}, true, 1.0});
+  if (w.top) parts.push_back({{{{xl, in.hi[1]}}, {{xr, in.hi[1] + t}}}, true, -1.0});
+  if (w.left) parts.push_back({{{{in.lo[0] - t, in.lo[1]}}, {{in.lo[0], in.hi[1]}}}, false, 0.0});
+  if (w.right) parts.push_back({{{{in.hi[0], in.lo[1]}}, {{in.hi[0] + t, in.hi[1]}}}, false, 0.0});
+  return parts;
 }
 
 void write_porous_zones_vtp(const std::filesystem::path& file, const CaseSpec& spec) {

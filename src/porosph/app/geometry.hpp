@@ -2,6 +2,7 @@
 // Turning the case's regions into particles: lattice filling of boxes and polygons, tank walls.
 
 #include <filesystem>
+#include <optional>
 #include <vector>
 
 #include "porosph/io/case_spec.hpp"
@@ -17,6 +18,17 @@ namespace porosph {
 /// Lattice points lo + (i + 1/2, j + 1/2) spacing inside the shape, lo its lower bound.
 [[nodiscard]] std::vector<Vec2> fill_shape(const Shape& s, Real spacing);
 
+/// Number of lattice cells of size `spacing` that fit in `length`, as fill_shape counts them
+/// (a double, so that an absurd spacing gives a huge number rather than an overflow).
+[[nodiscard]] Real cells_along(Real length, Real spacing);
+
+/// Area of a shape [m^2].
+[[nodiscard]] Real shape_area(const Shape& s);
+
+/// Area of the intersection of two shapes [m^2], exact where one of them is convex (a box is);
+/// nullopt where both are non-convex polygons.
+[[nodiscard]] std::optional<Real> intersection_area(const Shape& a, const Shape& b);
+
 /// A wall particle: its position and the unit normal of the wall face it belongs to, pointing
 /// out of the solid (into the fluid side).
 struct WallPoint {
@@ -30,6 +42,17 @@ struct WallPoint {
 /// boundary along a periodic axis are seams, not faces, and give no normal.
 [[nodiscard]] std::vector<WallPoint> wall_particles(const WallRegionSpec& w, Real dx, int layers,
                                                     const DomainSpec& domain);
+
+/// One rectangle of a tank's walls (wall_particles fills each on the dx lattice): bottom and top
+/// span the corners; `horizontal` walls take their normal from `ny`, corners from x too.
+struct TankPart {
+  BoxShape box;
+  bool horizontal;
+  Real ny;
+};
+
+/// The rectangles of the walls of a tank (w.kind == WallKind::tank), `layers` spacings thick.
+[[nodiscard]] std::vector<TankPart> tank_parts(const WallRegionSpec& w, Real dx, int layers);
 
 /// Writes the outlines of the case's porous zones as closed VTK polylines (PolyData .vtp), one
 /// cell per zone, with the cell data zone (index), porosity, kp [m^2] and cf [-], so that

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "porosph/app/footprint.hpp"
 #include "porosph/io/case_spec.hpp"
 
 namespace porosph {
@@ -22,6 +23,9 @@ struct RunOptions {
   /// case wrote it, provided this case builds the same particles (Simulation::start_from;
   /// docs/reliability.md, "Start from another run"). Excludes resume_dir.
   std::filesystem::path start_from;
+  /// Memory and particle limits the case's estimate is checked against before anything is
+  /// built (app/footprint.hpp); by default the memory available.
+  ResourceLimits limits;
 };
 
 struct RunResult {

@@ -643,6 +643,7 @@ DampingSpec read_damping(const MapReader& m) {
 NumericsSpec read_numerics(const MapReader& m) {
   NumericsSpec n;
   n.dx = m.required<Real>("dx");
+  n.dx_where = SourceRef{m.child("dx"), m.field("dx").key_line};
   n.h_over_dx = m.get("h_over_dx", n.h_over_dx);
   n.kernel = read_choice(m, "kernel", kernel_choices(), n.kernel);
   n.h_scaling = read_choice(m, "h_scaling", h_scaling_choices(), n.h_scaling);

@@ -161,6 +161,7 @@ struct NumericsSpec {
   ShiftingSpec shifting;
   DampingSpec damping;
   PackingSpec packing;
+  SourceRef dx_where;  ///< numerics.dx in the case file (messages about what dx gives)
 };
 
 /// output.grid: a regular grid of nodes min + (i, j) * spacing, i < nx, j < ny, onto which the

@@ -59,3 +59,16 @@ add_test(NAME shipped_cases
                  $<TARGET_FILE:porosph> ${PROJECT_SOURCE_DIR}/cases)
 set_tests_properties(post_flume post_flume_run post_flume_paper shipped_cases PROPERTIES LABELS unit
                      ENVIRONMENT OMP_NUM_THREADS=1)
+# The fuzz corpus (tests/fuzz/corpus: seeds and every input a fuzz run found failing) replayed
+# through the fuzz harness's contract, with GCC (tests/fuzz/replay_main.cpp).
+add_executable(fuzz_corpus_replay fuzz/fuzz_case_loader.cpp fuzz/replay_main.cpp)
+target_link_libraries(fuzz_corpus_replay PRIVATE porosph_io porosph_warnings)
+add_test(NAME fuzz_corpus_replay
+         COMMAND fuzz_corpus_replay ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus)
+# Hostile and huge input through the binary: the fuzz corpus, absurd spacings, limits, a bow-tie,
+# a huge file, deep nesting: exit 2 with a message, never "unexpected error", nothing written.
+add_test(NAME hostile_input
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/python/test_hostile_input.py
+                 $<TARGET_FILE:porosph> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/hostile_input)
+set_tests_properties(fuzz_corpus_replay hostile_input PROPERTIES LABELS unit
+                     ENVIRONMENT OMP_NUM_THREADS=1)

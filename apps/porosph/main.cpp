@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <new>
 #include <optional>
 #include <string>
 
@@ -139,6 +140,11 @@ int main(int argc, char** argv) {
   } catch (const porosph::Error& e) {
     fmt::print(stderr, "porosph: error: {}\n", e.what());
     return e.exit_code();
+  } catch (const std::bad_alloc&) {
+    // Not an input error: the case's estimate was within the limit (docs/reliability.md, Limits).
+    fmt::print(stderr, "porosph: error: out of memory while running, although the case's "
+                       "estimate was within the limit; please report the case\n");
+    return 1;
   } catch (const std::exception& e) {
     fmt::print(stderr, "porosph: unexpected error: {}\n", e.what());
     return 1;

@@ -31,10 +31,11 @@ struct Footprint {
   Real bytes = 0;        ///< peak resident memory of a run [B]
 };
 
-/// Peak resident memory of a run per particle [B], and of a run with (almost) none [B]: the fit
-/// of docs/reliability.md ("Limits", measured with /usr/bin/time -v on shipped cases at two dx).
-inline constexpr Real kBytesPerParticle = 2000.0;
-inline constexpr Real kBaseBytes = 64.0 * 1024 * 1024;
+/// Peak resident memory of a run per particle [B], and of a run with (almost) none [B]: above
+/// the measured slopes (3,640 B with cg_jacobi, 3,760 B with amg_pcg) and the 23 MiB that MPI
+/// and hypre take at start (bench/memory_per_particle.sh, docs/reliability.md "Limits").
+inline constexpr Real kBytesPerParticle = 4000.0;
+inline constexpr Real kBaseBytes = 32.0 * 1024 * 1024;
 /// Per cell of the cell grids (neighbors/cell_list.cpp: start, adjacency, the counting sort's
 /// copy: 15 int32), per table node (the table and the quadrature's grid: 2 doubles) and per
 /// output grid node (grid_output.hpp: 11 doubles, and the text of one .vti) [B]; counted.

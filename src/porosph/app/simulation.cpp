@@ -7,6 +7,8 @@
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <new>
+#include <stdexcept>
 #include <string>
 #include <unordered_map>
 #include <utility>
@@ -290,7 +292,25 @@ SolverParams solver_params_from_case(const CaseSpec& spec) {
   return p;
 }
 
-ParticleStore particles_from_case(const CaseSpec& spec) {
+namespace {
+
+/// Runs fill(), turning the allocator's exceptions into an InputError naming the region `ref`
+/// (the footprint check refuses cases that would not fit; this is what is left when the machine
+/// has less memory than it said).
+template <class Fill>
+auto guarded(const CaseSpec& spec, const SourceRef& ref, const char* what, Fill fill) {
+  try {
+    return fill();
+  } catch (const std::bad_alloc&) {
+    throw InputError(fmt::format("{}: out of memory while {} at dx = {:.6g} m",
+                                 where(spec, ref), what, spec.numerics.dx));
+  } catch (const std::length_error&) {
+    throw InputError(fmt::format("{}: too many particles to hold while {} at dx = {:.6g} m",
+                                 where(spec, ref), what, spec.numerics.dx));
+  }
+}
+
+ParticleStore place_particles(const CaseSpec& spec) {
   const Real dx = spec.numerics.dx;
   const Real mass = spec.physics.density * dx * dx;
   ParticleStore ps;
@@ -312,7 +332,9 @@ ParticleStore particles_from_case(const CaseSpec& spec) {
 
   for (std::size_t w = 0; w < spec.walls.size(); ++w) {
     const auto& ws = spec.walls[w];
-    const auto pts = wall_particles(ws, dx, spec.numerics.wall_layers, spec.domain);
+    const auto pts = guarded(spec, ws.where, "placing its wall particles", [&] {
+      return wall_particles(ws, dx, spec.numerics.wall_layers, spec.domain);
+    });
     if (pts.empty())
       throw InputError(fmt::format("{}: region holds no wall particle at dx = {:.6g}",
                                    where(spec, ws.where), dx));
@@ -323,7 +345,8 @@ ParticleStore particles_from_case(const CaseSpec& spec) {
   }
   for (std::size_t f = 0; f < spec.fluid.size(); ++f) {
     const auto& fs = spec.fluid[f];
-    const auto pts = fluid_positions(spec, fs);
+    const auto pts =
+        guarded(spec, fs.where, "placing its fluid particles", [&] { return fluid_positions(spec, fs); });
     if (pts.empty())
       throw InputError(fmt::format("{}: region holds no fluid particle at dx = {:.6g}",
                                    where(spec, fs.where), dx));
@@ -357,6 +380,13 @@ ParticleStore particles_from_case(const CaseSpec& spec) {
   check_overlaps(spec, ps, origin, dx);
   pack_interfaces(spec, ps, region);
   return ps;
+}
+
+}  // namespace
+
+ParticleStore particles_from_case(const CaseSpec& spec) {
+  return guarded(spec, SourceRef{"numerics.dx", spec.numerics.dx_where.line},
+                 "placing the particles", [&] { return place_particles(spec); });
 }
 
 namespace {

@@ -9,9 +9,11 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <new>
 #include <optional>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "porosph/core/error.hpp"
 #include "porosph/io/case_keys.hpp"
@@ -24,9 +26,17 @@ namespace {
 // Messages
 // ---------------------------------------------------------------------------------------------
 
-/// What the messages of one load name as the file.
+/// What the messages of one load name as the file, and the key being read (so that an
+/// exception from the YAML library or the allocator is reported at its key).
 struct Ctx {
   std::string file;
+  mutable std::string at_path;
+  mutable int at_line = 0;
+
+  void reading(const std::string& path, int line) const {
+    at_path = path;
+    at_line = line;
+  }
 };
 
 [[noreturn]] void fail_at(const Ctx& ctx, int line, const std::string& path,
@@ -208,7 +218,9 @@ void expect_list(const Field& f, std::size_t size, const char* what) {
 }
 
 Field item(const Field& f, std::size_t i) {
-  return Field{f.ctx, f.node[i], fmt::format("{}[{}]", f.path, i), line_of(f.node)};
+  Field out{f.ctx, f.node[i], fmt::format("{}[{}]", f.path, i), line_of(f.node)};
+  f.ctx.reading(out.path, line_of(out.node));
+  return out;
 }
 
 void decode(const Field& f, Vec2& out) {
@@ -240,6 +252,7 @@ class MapReader {
         line_(parent_line) {
     if (absent(node)) return;
     line_ = line_of(node_);
+    ctx_.reading(path_, line_);
     if (!node_.IsMap()) fail_at(ctx_, line_, path_, "expected a map, got " + describe(node_));
     check_keys();
   }
@@ -256,6 +269,7 @@ class MapReader {
   [[nodiscard]] Field field(const std::string& key) const {
     if (!has(key)) fail_at(ctx_, line_, child(key), "required key is missing");
     used_.insert(key);
+    ctx_.reading(child(key), key_line(key));
     return Field{ctx_, node_[key], child(key), key_line(key)};
   }
 
@@ -1366,18 +1380,41 @@ std::string flow_yaml(const FlowSpec& f) {
 // ---------------------------------------------------------------------------------------------
 
 CaseSpec load_case_from_string(const std::string& yaml_text, const std::string& source_name) {
-  const Ctx ctx{source_name};
-  return read_case(ctx, parse_yaml(ctx, yaml_text));
+  const Ctx ctx{source_name, {}, 0};
+  // Whatever the text, the caller sees a case or an InputError: the allocator's and the YAML
+  // library's exceptions are reported at the key being read (docs/reliability.md).
+  try {
+    return read_case(ctx, parse_yaml(ctx, yaml_text));
+  } catch (const std::bad_alloc&) {
+    fail_at(ctx, ctx.at_line, ctx.at_path, "out of memory while reading the case here");
+  } catch (const std::length_error& e) {
+    fail_at(ctx, ctx.at_line, ctx.at_path,
+            fmt::format("too large to be read here ({})", e.what()));
+  } catch (const YAML::Exception& e) {
+    fail_at(ctx, e.mark.is_null() ? ctx.at_line : e.mark.line + 1, ctx.at_path,
+            "YAML error: " + e.msg);
+  }
 }
 
+/// A case file is a few kB (a 10000-vertex polygon some 250 kB); YAML nodes take some 50 times
+/// the text in memory, so a file beyond this is refused before it is read.
+constexpr std::uintmax_t kMaxCaseFileBytes = 4u << 20;
+
 CaseSpec load_case(const std::filesystem::path& file) {
-  const Ctx ctx{file.string()};
+  const Ctx ctx{file.string(), {}, 0};
   std::error_code ec;
   if (!std::filesystem::exists(file, ec)) {
     fail_at(ctx, 0, "", "cannot read the case file: no such file");
   }
   if (!std::filesystem::is_regular_file(file, ec)) {
     fail_at(ctx, 0, "", "cannot read the case file: not a regular file");
+  }
+  const std::uintmax_t size = std::filesystem::file_size(file, ec);
+  if (!ec && size > kMaxCaseFileBytes) {
+    fail_at(ctx, 0, "",
+            fmt::format("the case file has {} bytes, more than the {} a case file may have (is it "
+                        "a case file?)",
+                        size, kMaxCaseFileBytes));
   }
   std::ifstream in(file, std::ios::binary);
   if (!in.is_open()) fail_at(ctx, 0, "", "cannot read the case file: cannot open it");

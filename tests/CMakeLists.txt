@@ -64,7 +64,7 @@ set_tests_properties(post_flume post_flume_run post_flume_paper shipped_cases PR
 add_executable(fuzz_corpus_replay fuzz/fuzz_case_loader.cpp fuzz/replay_main.cpp)
 target_link_libraries(fuzz_corpus_replay PRIVATE porosph_io porosph_warnings)
 add_test(NAME fuzz_corpus_replay
-         COMMAND fuzz_corpus_replay ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus)
+         COMMAND $<TARGET_FILE:fuzz_corpus_replay> ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus)
 # Hostile and huge input through the binary: the fuzz corpus, absurd spacings, limits, a bow-tie,
 # a huge file, deep nesting: exit 2 with a message, never "unexpected error", nothing written.
 add_test(NAME hostile_input

@@ -165,7 +165,9 @@ Footprint estimate_footprint(const CaseSpec& spec) {
             std::ceil((spec.domain.hi[1] - spec.domain.lo[1]) / cell);
   f.table_nodes = table_nodes(spec);
   if (const auto& g = spec.output.grid) f.grid_nodes = static_cast<Real>(g->nx) * g->ny;
-  f.bytes = kBaseBytes + kBytesPerParticle * f.particles.total() + kBytesPerCell * f.cells +
+  // The overlap check's fine cell grid lives only while the particles are placed, before the
+  // solver's fields exist; the tables and the output grid live through the run.
+  f.bytes = kBaseBytes + std::max(kBytesPerParticle * f.particles.total(), kBytesPerCell * f.cells) +
             kBytesPerTableNode * f.table_nodes + kBytesPerGridNode * f.grid_nodes;
   return f;
 }

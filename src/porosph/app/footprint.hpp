@@ -28,7 +28,9 @@ struct Footprint {
   Real cells = 0;        ///< cells of the finest cell grid over the domain (dx / 2, the overlap check)
   Real table_nodes = 0;  ///< nodes of the kernel-porosity tables (numerics.porosity_reference: kernel)
   Real grid_nodes = 0;   ///< nodes of output.grid
-  Real bytes = 0;        ///< peak resident memory of a run [B]
+  /// Peak resident memory of a run [B]: kBaseBytes, the larger of the particles' and the fine
+  /// cell grid's share (they do not live at once), the tables and the output grid.
+  Real bytes = 0;
 };
 
 /// Peak resident memory of a run per particle [B], and of a run with (almost) none [B]: above

@@ -1,0 +1,193 @@
+#!/usr/bin/python3
+"""Wrong, huge and hostile input through the binary (docs/reliability.md, "Limits" and
+"Hardened input"): every file of the fuzz corpus, absurd spacings, the memory and particle
+limits, polygons that are not simple, a file too large to be a case, deep nesting. Each is
+refused with exit 2 and a message naming the file and the key (or accepted, for the corpus's
+valid cases); "unexpected error" is never printed; a refused `run` writes nothing. And the
+memory estimate of `check` is above the peak resident memory of a short run, within a factor 2.
+
+Usage (as ctest runs it): test_hostile_input.py <porosph-binary> <source-dir> <scratch-dir>
+"""
+
+import pathlib
+import re
+import resource
+import shutil
+import subprocess
+import sys
+
+DAMBREAK = "cases/dambreak.yaml"
+
+
+class CheckFailed(Exception):
+    pass
+
+
+def check(cond, msg):
+    if not cond:
+        raise CheckFailed(msg)
+
+
+class Cli:
+    def __init__(self, porosph, source, scratch):
+        self.porosph = str(porosph)
+        self.source = source
+        self.scratch = scratch
+
+    def call(self, *args, timeout=60):
+        p = subprocess.run([self.porosph, *map(str, args)], cwd=self.scratch, capture_output=True,
+                           text=True, errors="replace", timeout=timeout)
+        return p.returncode, p.stdout, p.stderr
+
+    def refused(self, what, parts, *args):
+        """`porosph ARGS` exits 2 with every regex of `parts` in its message."""
+        rc, _, err = self.call(*args)
+        check(rc == 2, f"{what}: exit {rc}, expected 2\n{err}")
+        check(err.startswith("porosph: error: "), f"{what}: message format:\n{err}")
+        check("unexpected error" not in err, f"{what}: unexpected error:\n{err}")
+        for part in parts:
+            check(re.search(part, err), f"{what}: /{part}/ not in the message:\n{err}")
+        return err
+
+    def case(self, name, text):
+        f = self.scratch / name
+        f.write_text(text)
+        return f
+
+    def dambreak_with(self, name, dx):
+        text = (self.source / DAMBREAK).read_text()
+        text, n = re.subn(r"(?m)^  dx: .*$", f"  dx: {dx}", text)
+        check(n == 1, "dambreak.yaml has no `  dx:` line")
+        return self.case(name, text)
+
+
+def corpus_never_unexpected(cli):
+    """Every corpus file: accepted (exit 0) or refused with a message naming it (exit 2)."""
+    files = sorted((cli.source / "tests/fuzz/corpus").iterdir())
+    check(len(files) >= 10, f"only {len(files)} corpus files")
+    counts = {0: 0, 2: 0}
+    for f in files:
+        rc, _, err = cli.call("check", f)
+        check(rc in (0, 2), f"corpus {f.name}: exit {rc}\n{err}")
+        check("unexpected error" not in err, f"corpus {f.name}: unexpected error:\n{err}")
+        if rc == 2:
+            check(err.startswith(f"porosph: error: {f}"), f"corpus {f.name}: message:\n{err}")
+        counts[rc] += 1
+    check(counts[0] >= 4 and counts[2] >= 6, f"corpus outcomes {counts}")
+    print(f"  corpus: {counts[0]} accepted, {counts[2]} refused, of {len(files)}")
+
+
+def absurd_spacings(cli):
+    """The issue's typos: refused at once, naming numerics.dx, its line, the estimate and the
+    limit; a refused run creates no output folder."""
+    for dx, estimate in (("1.0e-5", r"426,747,218 particles \(426,320,000 fluid, 427,218 wall\)"),
+                         ("1.0e-9", r"4\.26e\+16 particles"), ("1e-300", r"particles")):
+        f = cli.dambreak_with(f"dx_{dx}.yaml", dx)
+        for cmd in ("check", "run"):
+            out = cli.scratch / f"out_{dx}_{cmd}"
+            args = (cmd, f) if cmd == "check" else (cmd, f, "--out", out, "--quiet")
+            err = cli.refused(f"{cmd} dx {dx}", [rf"{f}:8: numerics\.dx: ", estimate,
+                                                 r"more than the limit of [0-9.]+ GiB "
+                                                 r"\(MemAvailable in /proc/meminfo"], *args)
+            check(not out.exists(), f"run dx {dx}: {out} was created")
+            check(len(err) < 600, f"dx {dx}: message of {len(err)} characters")
+    # the same case at its own dx passes, and the limits of the command line refuse it
+    rc, out, err = cli.call("check", cli.source / DAMBREAK)
+    check(rc == 0, f"check dambreak: exit {rc}\n{err}")
+    m = re.search(r"estimated before filling: 800 fluid, 600 wall particles; memory of a run "
+                  r"([0-9.]+) MiB \(limit [0-9.]+ GiB, MemAvailable in /proc/meminfo\)", out)
+    check(m, f"check dambreak: no estimate line:\n{out}")
+    # 32 MiB at start and 4000 B per particle (app/footprint.hpp)
+    check(abs(float(m.group(1)) - (32 + 1400 * 4000 / 2**20)) < 0.1,
+          f"dambreak estimate {m.group(1)} MiB")
+    cli.refused("--max-particles", [r"numerics\.dx: 0\.0073 m gives an estimated 1,400 particles "
+                                    r"\(800 fluid, 600 wall\), more than --max-particles 1,000"],
+                "check", cli.source / DAMBREAK, "--max-particles", "1000")
+    cli.refused("--max-memory", [r"need an estimated 3[0-9.]+ MiB", r"limit of 20\.0 MiB "
+                                 r"\(--max-memory\)"],
+                "check", cli.source / DAMBREAK, "--max-memory", "20M")
+    out = cli.scratch / "out_limit"
+    cli.refused("run --max-memory", [r"\(--max-memory\)"], "run", cli.source / DAMBREAK,
+                "--out", out, "--max-memory", "0.01G", "--quiet")
+    check(not out.exists(), f"run --max-memory: {out} was created")
+    cli.refused("bad --max-memory", [r"--max-memory: expected a size such as 4G"],
+                "check", cli.source / DAMBREAK, "--max-memory", "lots")
+    rc, _, err = cli.call("check", cli.source / DAMBREAK, "--max-memory", "1T")
+    check(rc == 0, f"--max-memory 1T: exit {rc}\n{err}")
+
+
+BOW_TIE = """\
+domain: {min: [0, 0], max: [1, 1]}
+numerics: {dx: 0.02}
+time: {end: 0.1}
+fluid:
+  - polygon: [[0.1, 0.1], [0.5, 0.5], [0.5, 0.1], [0.1, 0.3]]
+"""
+
+
+def polygons(cli):
+    f = cli.case("bow_tie.yaml", BOW_TIE)
+    cli.refused("bow-tie", [rf"^porosph: error: {f}:5: fluid\[0\]\.polygon: is not a simple "
+                            r"polygon: edges \[0\]-\[1\] \(\[0\.1, 0\.1\] to \[0\.5, 0\.5\]\) and "
+                            r"\[2\]-\[3\] \(\[0\.5, 0\.1\] to \[0\.1, 0\.3\]\) cross at"],
+                "check", f)
+
+
+def huge_and_deep(cli):
+    big = cli.scratch / "huge.yaml"
+    with big.open("w") as out:
+        out.write("name: huge\nfluid:\n")
+        line = "  - {box: {min: [0, 0], max: [1, 1]}}\n"
+        out.write(line * (5 * 2**20 // len(line)))
+    cli.refused("huge file", [rf"{big}: the case file has [0-9]+ bytes, more than the 4194304"],
+                "check", big)
+    deep = cli.case("deep.yaml", "numerics: " + "[" * 100000 + "]" * 100000 + "\n")
+    cli.refused("deep nesting", [rf"{deep}"], "check", deep)
+    aliases = cli.case("aliases.yaml", "a: &a [1, 2]\nb: &b [*a, *a, *a, *a]\nc: [*b, *b, *b]\n"
+                                       "numerics: *a\n")
+    cli.refused("aliases", [rf"{aliases}:1: a: unknown key"], "check", aliases)
+    binary = cli.scratch / "binary.yaml"
+    binary.write_bytes(bytes(range(256)) * 8)
+    cli.refused("binary", [rf"{binary}"], "check", binary)
+
+
+def memory_estimate_bounds_the_run(cli):
+    """A short run of the dam break at dx 0.002 (12,812 particles): its peak RSS lies below the
+    estimate `check` printed, and above half of it."""
+    f = cli.dambreak_with("dambreak_dx002.yaml", "0.002")
+    rc, out, err = cli.call("check", f)
+    check(rc == 0, f"check dx 0.002: exit {rc}\n{err}")
+    m = re.search(r"memory of a run ([0-9.]+) MiB", out)
+    check(m, f"no estimate:\n{out}")
+    estimate = float(m.group(1)) * 2**20
+    before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    rc, _, err = cli.call("run", f, "--out", cli.scratch / "out_rss", "--end-time", "0.01",
+                          "--quiet", "--threads", "1", timeout=300)
+    check(rc == 0, f"run dx 0.002: exit {rc}\n{err}")
+    peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss * 1024  # kB on Linux
+    check(peak > before * 1024, "the run's peak RSS is not above the earlier children's")
+    check(0.5 * estimate < peak < estimate,
+          f"peak RSS {peak / 2**20:.1f} MiB vs estimate {estimate / 2**20:.1f} MiB")
+    print(f"  dx 0.002: peak RSS {peak / 2**20:.1f} MiB, estimate {estimate / 2**20:.1f} MiB")
+
+
+def main():
+    porosph, source, scratch = sys.argv[1], pathlib.Path(sys.argv[2]), pathlib.Path(sys.argv[3])
+    shutil.rmtree(scratch, ignore_errors=True)
+    scratch.mkdir(parents=True)
+    cli = Cli(porosph, source, scratch)
+    # the run first: the peak RSS of this script's children is then its own
+    checks = [memory_estimate_bounds_the_run, corpus_never_unexpected, absurd_spacings, polygons,
+              huge_and_deep]
+    try:
+        for c in checks:
+            c(cli)
+            print(f"ok: {c.__name__}")
+    except CheckFailed as e:
+        print(f"test_hostile_input: FAILED: {e}")
+        sys.exit(1)
+    print("test_hostile_input: all checks passed")
+
+
+if __name__ == "__main__":
+    main()

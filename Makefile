@@ -58,17 +58,21 @@ test-asan: deps
 clean:
 	rm -rf $(BUILD) $(BUILD)-bench $(BUILD)-asan
 
-# libFuzzer on the case-file loader under ASan + UBSan (clang from Debian, installed here if
-# missing; not part of `make test`). New inputs go to $(BUILD)-fuzz/corpus, seeds are read from
-# tests/fuzz/corpus. FUZZ_TIME seconds (default 600).
+# libFuzzer on the case-file loader under ASan + UBSan (clang from Debian, installed by
+# scripts/install-deps.sh --fuzz; not part of `make test`). New inputs go to $(BUILD)-fuzz/corpus,
+# seeds are read from tests/fuzz/corpus; an input that crashes, leaks, hangs past 10 s or takes
+# more than 2 GB stops the run with a non-zero exit and is kept in $(BUILD)-fuzz/artifacts/
+# (add it to tests/fuzz/corpus, which `make test` replays). FUZZ_TIME seconds (default 600;
+# .ci/run uses 60).
 FUZZ_TIME ?= 600
+FUZZ_FLAGS = -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 -print_final_stats=1 \
+  -artifact_prefix=$(BUILD)-fuzz/artifacts/
 .PHONY: fuzz
-fuzz: deps
-	@command -v clang++ > /dev/null || { [ "$$(id -u)" -eq 0 ] && S= || S=sudo; \
-	  $$S apt-get update -qq && $$S apt-get install -y -qq --no-install-recommends clang; }
+fuzz:
+	@bash scripts/install-deps.sh --fuzz
 	@cmake -S . -B $(BUILD)-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	  -DPOROSPH_BUILD_FUZZ=ON -DPOROSPH_BUILD_TESTS=OFF -DPOROSPH_WERROR=OFF > /dev/null
 	@cmake --build $(BUILD)-fuzz -j $(JOBS) --target fuzz_case_loader
-	@mkdir -p $(BUILD)-fuzz/corpus
-	$(BUILD)-fuzz/tests/fuzz/fuzz_case_loader -max_total_time=$(FUZZ_TIME) -timeout=10 \
-	  -rss_limit_mb=2048 -print_final_stats=1 $(BUILD)-fuzz/corpus tests/fuzz/corpus
+	@mkdir -p $(BUILD)-fuzz/corpus $(BUILD)-fuzz/artifacts
+	$(BUILD)-fuzz/tests/fuzz/fuzz_case_loader -max_total_time=$(FUZZ_TIME) $(FUZZ_FLAGS) \
+	  $(BUILD)-fuzz/corpus tests/fuzz/corpus

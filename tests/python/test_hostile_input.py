@@ -148,7 +148,9 @@ def huge_and_deep(cli):
     cli.refused("aliases", [rf"{aliases}:1: a: unknown key"], "check", aliases)
     binary = cli.scratch / "binary.yaml"
     binary.write_bytes(bytes(range(256)) * 8)
-    cli.refused("binary", [rf"{binary}"], "check", binary)
+    err = cli.refused("binary", [rf"{binary}:1: the top level must be a map"], "check", binary)
+    check(len(err) < 300 and err.isprintable() is False and err[:-1].isprintable(),
+          f"binary: the message quotes the bytes raw:\n{err!r}")
 
 
 def memory_estimate_bounds_the_run(cli):

@@ -52,6 +52,18 @@ std::string num(Real v) { return fmt::format("{}", v); }
 
 std::string vec_text(const Vec2& v) { return fmt::format("[{}, {}]", v[0], v[1]); }
 
+/// Text of the file as a message may quote it: control and non-ASCII bytes escaped (\xNN), cut
+/// after 60 characters, so that a binary file or a megabyte scalar gives a readable line.
+std::string printable(const std::string& text) {
+  std::string out;
+  for (const char ch : text) {
+    if (out.size() >= 60) return out + "...";
+    const auto c = static_cast<unsigned char>(ch);
+    out += c >= 0x20 && c < 0x7f ? std::string(1, ch) : fmt::format("\\x{:02x}", c);
+  }
+  return out;
+}
+
 std::string describe(const YAML::Node& node) {
   switch (node.Type()) {
     case YAML::NodeType::Null:
@@ -61,7 +73,7 @@ std::string describe(const YAML::Node& node) {
     case YAML::NodeType::Map:
       return "a map";
     case YAML::NodeType::Scalar:
-      return fmt::format("'{}'", node.Scalar());
+      return fmt::format("'{}'", printable(node.Scalar()));
     default:
       return "an undefined value";
   }
@@ -319,11 +331,11 @@ class MapReader {
       const int at = line_of(kv.first);
       if (!kv.first.IsScalar()) fail_at(ctx_, at, path_, "a key must be a plain name");
       const std::string key = kv.first.Scalar();
-      if (!seen.insert(key).second) fail_at(ctx_, at, child(key), "duplicate key");
+      if (!seen.insert(key).second) fail_at(ctx_, at, child(printable(key)), "duplicate key");
       if (std::find(known.begin(), known.end(), key) != known.end()) continue;
       const std::string hint = suggestion(key, known);
       fail_at(
-          ctx_, at, child(key),
+          ctx_, at, child(printable(key)),
           hint.empty() ? "unknown key (known here: " + join(known) + ")" : "unknown key" + hint);
     }
   }
@@ -432,7 +444,7 @@ E read_choice(const MapReader& m, const std::string& key, const Choices<E, N>& t
   for (const auto& c : table) {
     if (given == c.name) return c.value;
   }
-  f.fail(fmt::format("unknown choice '{}', allowed: {}{}", given, join(names),
+  f.fail(fmt::format("unknown choice '{}', allowed: {}{}", printable(given), join(names),
                      suggestion(given, names)));
 }
 
@@ -820,7 +832,7 @@ void read_tank_sides(const Field& f, WallRegionSpec& w) {
     const std::string name = scalar_as<std::string>(s, "a side name");
     const auto it = std::find(names.begin(), names.end(), name);
     if (it == names.end()) {
-      s.fail(fmt::format("unknown side '{}', allowed: {}{}", name, join(names),
+      s.fail(fmt::format("unknown side '{}', allowed: {}{}", printable(name), join(names),
                          suggestion(name, names)));
     }
     bool& flag = *flags[static_cast<std::size_t>(it - names.begin())];

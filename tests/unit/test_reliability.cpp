@@ -12,9 +12,11 @@
 #include <string>
 
 #include "../test_support_sim.hpp"
+#include "porosph/app/footprint.hpp"
 #include "porosph/app/runner.hpp"
 #include "porosph/app/simulation.hpp"
 #include "porosph/core/error.hpp"
+#include "porosph/io/case_loader.hpp"
 #include "porosph/io/checkpoint.hpp"
 #include "porosph/solver/time_step.hpp"
 
@@ -214,6 +216,89 @@ TEST(Geometry, FluidOutsideTheDomainIsRefused) {
       tank_with("box: {min: [0, 0], max: [0.1, 0.05]}", "box: {min: [0, 0], max: [0.1, 0.2]}"));
   expect_has(msg, "fluid[0]");
   expect_has(msg, "lies outside the domain");
+}
+
+// ------------------------------------------------------------------------------------------
+// The estimate before filling (app/footprint.hpp) against the particles built
+// ------------------------------------------------------------------------------------------
+
+/// Fluid: a slanted triangle with a box zone in it, a non-convex L with a convex (triangular)
+/// zone in it; walls: a tank and a slanted solid pentagon. Every combination the estimate
+/// computes exactly or from areas.
+const char* const kPolygonCase = R"(name: polygons
+domain: {min: [-0.1, -0.1], max: [2.1, 2.1]}
+numerics: {dx: 0.01, packing: {enabled: false}}
+time: {end: 0.1}
+fluid:
+  - polygon: [[0.05, 0.05], [0.95, 0.1], [0.1, 0.9]]
+  - polygon: [[1.05, 0.05], [1.95, 0.05], [1.95, 0.4], [1.4, 0.4], [1.4, 0.95], [1.05, 0.95]]
+walls:
+  - tank: {min: [0, 0], max: [2, 2], sides: [left, right, bottom]}
+  - polygon: [[0.3, 1.2], [0.8, 1.1], [0.9, 1.5], [0.55, 1.8], [0.2, 1.55]]
+porous:
+  - {box: {min: [0.2, 0.2], max: [0.5, 0.45]}, porosity: 0.4, d50: 0.01}
+  - {polygon: [[1.1, 0.1], [1.9, 0.1], [1.1, 0.8]], porosity: 0.3, d50: 0.01}
+)";
+
+TEST(Footprint, EstimateIsWithinTwoPercentOfTheParticlesBuilt) {
+  const CaseSpec spec = load_case_from_string(kPolygonCase, "polygons.yaml");
+  const Footprint f = estimate_footprint(spec);
+  const ParticleStore ps = particles_from_case(spec);
+  const auto fluid = static_cast<Real>(ps.count(ParticleKind::fluid));
+  const auto wall = static_cast<Real>(ps.count(ParticleKind::wall));
+  EXPECT_GT(fluid, 5000);  // the case is what it says: two regions of some 3,000 each
+  EXPECT_NEAR(f.particles.fluid, fluid, 0.02 * fluid);
+  EXPECT_NEAR(f.particles.wall, wall, 0.02 * wall);
+  // the memory: 32 MiB, 4000 B per particle, the dx / 2 grid over the domain is smaller
+  EXPECT_NEAR(f.bytes, kBaseBytes + kBytesPerParticle * f.particles.total(), 1.0);
+  EXPECT_NEAR(f.cells, 440.0 * 440.0, 1.0);
+}
+
+TEST(Footprint, TwoNonConvexPolygonsGiveAnUpperBound) {
+  // the L's zone is an L too: their overlap is not computed, the zone counts as clear water
+  const std::string yaml = test::replace_once(kPolygonCase, "[[1.1, 0.1], [1.9, 0.1], [1.1, 0.8]]",
+                                              "[[1.1, 0.1], [1.9, 0.1], [1.9, 0.3], [1.3, 0.3], "
+                                              "[1.3, 0.8], [1.1, 0.8]]");
+  const CaseSpec spec = load_case_from_string(yaml, "polygons.yaml");
+  const Footprint f = estimate_footprint(spec);
+  const auto fluid = static_cast<Real>(particles_from_case(spec).count(ParticleKind::fluid));
+  // by what the zone's lattice saves: (1 - n) of its 0.26 m^2 / dx^2 = 2,600 points
+  EXPECT_NEAR(f.particles.fluid - fluid, 0.7 * 2600, 0.1 * 0.7 * 2600);
+}
+
+TEST(Footprint, AbsurdSpacingIsRefusedNamingDxTheEstimateAndTheLimit) {
+  const std::string yaml = test::replace_once(kPolygonCase, "dx: 0.01", "dx: 1.0e-7");
+  const CaseSpec spec = load_case_from_string(yaml, "polygons.yaml");
+  const Footprint f = estimate_footprint(spec);
+  // the fluid is areas over dx^2: 1e10 times its count at dx = 0.01, less the lattices'
+  // round-off there; the tank's layers are lengths over dx, 1e5 times theirs
+  const CaseSpec fine = load_case_from_string(kPolygonCase, "polygons.yaml");
+  const Footprint at_fine = estimate_footprint(fine);
+  EXPECT_NEAR(f.particles.fluid, 1e10 * at_fine.particles.fluid, 0.02 * 1e10 * at_fine.particles.fluid);
+  EXPECT_GT(f.particles.fluid, 1e13);
+  ResourceLimits limits;
+  limits.max_bytes = 4.0 * (1u << 30);
+  const std::string msg = test::message_of<InputError>([&] { check_footprint(spec, f, limits); });
+  expect_has(msg, "polygons.yaml:3: numerics.dx: 1e-07 m gives an estimated ");
+  expect_has(msg, "more than the limit of 4.0 GiB (--max-memory)");
+  // within the memory, the particle limit and the 32-bit indices still hold
+  limits.max_bytes = 1e30;
+  expect_has(test::message_of<InputError>([&] { check_footprint(spec, f, limits); }),
+             "a run can index (32-bit indices)");
+  limits.max_particles = 1000;
+  expect_has(test::message_of<InputError>(
+                 [&] { check_footprint(fine, estimate_footprint(fine), limits); }),
+             "more than --max-particles 1,000");
+}
+
+TEST(Footprint, ByteSizesParse) {
+  EXPECT_DOUBLE_EQ(parse_byte_size("4G", "--max-memory"), 4.0 * (1u << 30));
+  EXPECT_DOUBLE_EQ(parse_byte_size("1.5GiB", "--max-memory"), 1.5 * (1u << 30));
+  EXPECT_DOUBLE_EQ(parse_byte_size("512M", "--max-memory"), 512.0 * (1u << 20));
+  EXPECT_DOUBLE_EQ(parse_byte_size("2000", "--max-memory"), 2000.0);
+  for (const char* bad : {"", "G", "4X", "-1G", "0", "nan", "4 G"})
+    expect_has(test::message_of<InputError>([&] { (void)parse_byte_size(bad, "--max-memory"); }),
+               "--max-memory: expected a size");
 }
 
 }  // namespace

@@ -26,12 +26,14 @@ namespace {
 /// InputError naming the option), --max-particles as given.
 struct LimitArgs {
   std::string max_memory;
+  std::string max_disk;
   double max_particles = 0;
 
   [[nodiscard]] porosph::ResourceLimits resolve() const {
     porosph::ResourceLimits l;
     if (!max_memory.empty()) l.max_bytes = porosph::parse_byte_size(max_memory, "--max-memory");
     if (max_particles > 0) l.max_particles = max_particles;
+    if (!max_disk.empty()) l.max_disk = porosph::parse_byte_size(max_disk, "--max-disk");
     return l;
   }
 };
@@ -43,6 +45,9 @@ void add_limit_options(CLI::App* cmd, LimitArgs& args) {
   cmd->add_option("--max-particles", args.max_particles,
                   "refuse a case whose estimated particle count exceeds this")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--max-disk", args.max_disk,
+                  "refuse a run whose output is estimated to exceed this (default: the free space "
+                  "of the output folder's file system)");
 }
 
 int check_case(const std::string& file, const porosph::ResourceLimits& limits) {
@@ -58,6 +63,13 @@ int check_case(const std::string& file, const porosph::ResourceLimits& limits) {
              porosph::count_text(std::round(f.particles.wall)), porosph::bytes_text(f.bytes),
              room ? fmt::format("{}, {}", porosph::bytes_text(room->bytes), room->source)
                   : std::string("unknown: no /proc/meminfo"));
+  const std::optional<double> free = limits.max_disk ? limits.max_disk
+                                                    : porosph::free_disk_space(spec.output.directory);
+  fmt::print("{}: estimated output: {} snapshots, at least {} steps, {} written to '{}' ({} {})\n",
+             file, porosph::count_text(f.snapshots), porosph::count_text(f.steps),
+             porosph::bytes_text(f.disk_bytes), spec.output.directory,
+             free ? porosph::bytes_text(*free) : std::string("unknown"),
+             limits.max_disk ? "limit, --max-disk" : "free");
   std::fflush(stdout);
   const porosph::ParticleStore ps = porosph::particles_from_case(spec);
   fmt::print("{}: valid case '{}'\n  fluid particles: {}\n  wall particles:  {}\n  dx = {:.6g} m, "

@@ -154,7 +154,7 @@ def huge_and_deep(cli):
 
 
 def memory_estimate_bounds_the_run(cli):
-    """A short run of the dam break at dx 0.002 (12,812 particles): its peak RSS lies below the
+    """Ten steps of the dam break at dx 0.002 (12,812 particles): its peak RSS lies below the
     estimate `check` printed, and above half of it."""
     f = cli.dambreak_with("dambreak_dx002.yaml", "0.002")
     rc, out, err = cli.call("check", f)
@@ -173,6 +173,50 @@ def memory_estimate_bounds_the_run(cli):
     print(f"  dx 0.002: peak RSS {peak / 2**20:.1f} MiB, estimate {estimate / 2**20:.1f} MiB")
 
 
+def long_runs_and_many_outputs(cli):
+    """time.end and the intervals: records held in memory and output written, estimated before
+    anything runs; the refusals name the key and its line, and write nothing."""
+    f = cli.case("end_typo.yaml", (cli.source / DAMBREAK).read_text().replace(
+        "time: {end: 0.4}", "time: {end: 1.0e+9}"))
+    check("1.0e+9" in f.read_text(), "dambreak.yaml has no `time: {end: 0.4}`")
+    cli.refused("time.end 1e9", [rf"{f}:[0-9]+: time\.end: 1e\+09 s in steps of at most 0\.001 s",
+                                 r"at least 1e\+12 steps", r"more than the limit of"], "check", f)
+    text = (cli.source / DAMBREAK).read_text()
+    check("interval: 0.01}" in text, "dambreak.yaml has no `interval: 0.01}`")
+    f = cli.case("interval_typo.yaml", text.replace("interval: 0.01}", "interval: 1.0e-8}"))
+    out = cli.scratch / "out_interval"
+    cli.refused("output.interval 1e-8", [rf"{f}:16: output\.interval: 1e-08 s up to "
+                                         r"time\.end 0\.4 s gives 40,000,001 snapshots of 800 fluid "
+                                           r"particles: an estimated [0-9.]+ GiB written to "
+                                           rf"'{out}', more than the [0-9.]+ GiB free there"],
+                "run", f, "--out", out, "--quiet")
+    check(not out.exists(), f"{out} was created")
+    cli.refused("--max-disk", [r"more than the limit of 1\.0 MiB \(--max-disk\)"],
+                "run", cli.source / DAMBREAK, "--out", out, "--max-disk", "1M", "--quiet")
+    check(not out.exists(), f"{out} was created")
+
+
+def disk_estimate_bounds_the_output(cli):
+    """A short run of the dam break at dx 0.004 with 5 snapshots: the bytes it writes lie below
+    the estimate `check` printed, and above a third of it."""
+    text = cli.dambreak_with("disk.yaml", "0.004").read_text()
+    f = cli.case("disk.yaml", text.replace("time: {end: 0.4}", "time: {end: 0.01}")
+                 .replace("interval: 0.01}", "interval: 0.0025}"))
+    rc, out, err = cli.call("check", f)
+    check(rc == 0, f"check disk.yaml: exit {rc}\n{err}")
+    m = re.search(r"estimated output: 5 snapshots, at least 10 steps, ([0-9.]+) MiB written", out)
+    check(m, f"no output estimate:\n{out}")
+    estimate = float(m.group(1)) * 2**20
+    folder = cli.scratch / "out_disk"
+    rc, _, err = cli.call("run", f, "--out", folder, "--quiet", "--threads", "1", timeout=300)
+    check(rc == 0, f"run disk.yaml: exit {rc}\n{err}")
+    written = sum(p.stat().st_size for p in folder.rglob("*") if p.is_file())
+    check(estimate / 3 < written < estimate,
+          f"wrote {written / 2**20:.2f} MiB, estimate {estimate / 2**20:.2f} MiB")
+    print(f"  dx 0.004, 5 snapshots: wrote {written / 2**20:.2f} MiB, estimate "
+          f"{estimate / 2**20:.2f} MiB")
+
+
 def main():
     porosph, source, scratch = sys.argv[1], pathlib.Path(sys.argv[2]), pathlib.Path(sys.argv[3])
     shutil.rmtree(scratch, ignore_errors=True)
@@ -180,7 +224,7 @@ def main():
     cli = Cli(porosph, source, scratch)
     # the run first: the peak RSS of this script's children is then its own
     checks = [memory_estimate_bounds_the_run, corpus_never_unexpected, absurd_spacings, polygons,
-              huge_and_deep]
+              huge_and_deep, long_runs_and_many_outputs, disk_estimate_bounds_the_output]
     try:
         for c in checks:
             c(cli)

@@ -110,11 +110,34 @@ Real table_nodes(const CaseSpec& spec) {
   return nodes;
 }
 
-std::string where_dx(const CaseSpec& spec) {
+std::string where(const CaseSpec& spec, const SourceRef& w, const char* key) {
   const std::string file = spec.source_file.empty() ? spec.name : spec.source_file;
-  const SourceRef& w = spec.numerics.dx_where;
-  return w.line > 0 ? fmt::format("{}:{}: numerics.dx", file, w.line)
-                    : fmt::format("{}: numerics.dx", file);
+  return w.line > 0 ? fmt::format("{}:{}: {}", file, w.line, key) : fmt::format("{}: {}", file, key);
+}
+
+std::string where_dx(const CaseSpec& spec) { return where(spec, spec.numerics.dx_where, "numerics.dx"); }
+
+/// The records of a run and its output volume, from the time span and the intervals.
+void add_series(const CaseSpec& spec, Footprint& f) {
+  const Real end = spec.time.end;
+  const ProbesSpec& pr = spec.probes;
+  Real longest = std::min(spec.numerics.dt_max, spec.output.interval);
+  if (pr.any()) longest = std::min(longest, pr.interval);
+  f.steps = std::ceil(end / longest);
+  f.snapshots = std::floor(end / spec.output.interval) + 1;
+  Real section_rows = 0;
+  for (const ProbeSectionSpec& s : pr.sections) section_rows += s.count;
+  const Real point_values = pr.points.empty() ? 0 : 1 + 4.0 * static_cast<Real>(pr.points.size());
+  if (pr.any()) f.probe_samples = std::floor(end / pr.interval) + 1;
+  const Real columns = 16;  // timeseries.csv: 11 to 14 columns
+  // a section row: t, y, U, V, p, n as text, and as 6 doubles in a vector when read back
+  const Real section_row_bytes = 6 * kBytesPerCsvValue + 6 * 8 + 40;
+  f.series_bytes = f.steps * columns * kBytesPerCsvValue +
+                   f.probe_samples * (point_values * kBytesPerCsvValue + section_rows * section_row_bytes);
+  const Real per_snapshot = (spec.output.vtk ? kBytesPerSnapshotParticle * f.particles.fluid : 0) +
+                            kBytesPerGridNodeSnapshot * f.grid_nodes;
+  f.disk_bytes = f.snapshots * per_snapshot + 3 * kBytesPerCheckpointParticle * f.particles.total() +
+                 kBytesPerSnapshotParticle * f.particles.wall + f.series_bytes;
 }
 
 std::optional<Real> read_meminfo_available() {
@@ -169,6 +192,7 @@ Footprint estimate_footprint(const CaseSpec& spec) {
   // solver's fields exist; the tables and the output grid live through the run.
   f.bytes = kBaseBytes + std::max(kBytesPerParticle * f.particles.total(), kBytesPerCell * f.cells) +
             kBytesPerTableNode * f.table_nodes + kBytesPerGridNode * f.grid_nodes;
+  add_series(spec, f);
   return f;
 }
 
@@ -206,6 +230,17 @@ void check_footprint(const CaseSpec& spec, const Footprint& f, const ResourceLim
         "--max-memory if the estimate is wrong for this case",
         where_dx(spec), gives, bytes_text(f.bytes), kBytesPerParticle, bytes_text(room->bytes),
         room->source));
+  if (room && f.bytes + f.series_bytes > room->bytes)
+    throw InputError(fmt::format(
+        "{}: {:.6g} s in steps of at most {:.6g} s (numerics.dt_max, output.interval, "
+        "probes.interval) makes at least {} steps and {} probe samples, whose records "
+        "(timeseries.csv, probes/) the run holds in memory: an estimated {}, which with the "
+        "particles' {} is more than the limit of {} ({}); a shorter time.end or longer intervals",
+        where(spec, spec.time.end_where, "time.end"), spec.time.end,
+        std::min({spec.numerics.dt_max, spec.output.interval,
+                  spec.probes.any() ? spec.probes.interval : spec.output.interval}),
+        count_text(f.steps), count_text(f.probe_samples), bytes_text(f.series_bytes),
+        bytes_text(f.bytes), bytes_text(room->bytes), room->source));
   if (n > kMaxIndexable)
     throw InputError(fmt::format("{}: {}, more than the {} a run can index (32-bit indices); "
                                  "is dx a typo?",
@@ -215,6 +250,33 @@ void check_footprint(const CaseSpec& spec, const Footprint& f, const ResourceLim
         "{}: {:.6g} m gives {} cells of dx / 2 over the domain (the overlap check's cell grid), "
         "more than the {} a run can index (32-bit indices); a larger dx or a smaller domain",
         where_dx(spec), spec.numerics.dx, count_text(f.cells), count_text(kMaxIndexable)));
+}
+
+std::optional<Real> free_disk_space(const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::path p = std::filesystem::absolute(dir, ec);
+  if (ec) return std::nullopt;
+  while (!std::filesystem::exists(p, ec) && p.has_parent_path() && p != p.parent_path())
+    p = p.parent_path();
+  const std::filesystem::space_info s = std::filesystem::space(p, ec);
+  if (ec) return std::nullopt;
+  return static_cast<Real>(s.available);
+}
+
+void check_disk(const CaseSpec& spec, const Footprint& f, const ResourceLimits& limits,
+                const std::filesystem::path& out_dir) {
+  const std::optional<Real> free = limits.max_disk ? limits.max_disk : free_disk_space(out_dir);
+  if (!free || f.disk_bytes <= *free) return;
+  throw InputError(fmt::format(
+      "{}: {:.6g} s up to time.end {:.6g} s gives {} snapshots of {} fluid particles{}: an "
+      "estimated {} written to '{}', more than {}; a larger output.interval, output.vtk: "
+      "false, or --max-disk if the estimate is wrong for this case",
+      where(spec, spec.output.interval_where, "output.interval"), spec.output.interval,
+      spec.time.end, count_text(f.snapshots), count_text(std::round(f.particles.fluid)),
+      f.grid_nodes > 0 ? fmt::format(" and {} grid nodes", count_text(f.grid_nodes)) : "",
+      bytes_text(f.disk_bytes), out_dir.string(),
+      limits.max_disk ? fmt::format("the limit of {} (--max-disk)", bytes_text(*free))
+                      : fmt::format("the {} free there", bytes_text(*free))));
 }
 
 Real parse_byte_size(const std::string& text, const std::string& option) {

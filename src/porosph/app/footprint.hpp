@@ -7,6 +7,7 @@
 // the machine's memory before any check could run. The estimate costs O(regions x zones x
 // vertices) whatever dx is.
 
+#include <filesystem>
 #include <optional>
 #include <string>
 
@@ -28,9 +29,19 @@ struct Footprint {
   Real cells = 0;        ///< cells of the finest cell grid over the domain (dx / 2, the overlap check)
   Real table_nodes = 0;  ///< nodes of the kernel-porosity tables (numerics.porosity_reference: kernel)
   Real grid_nodes = 0;   ///< nodes of output.grid
-  /// Peak resident memory of a run [B]: kBaseBytes, the larger of the particles' and the fine
-  /// cell grid's share (they do not live at once), the tables and the output grid.
+  /// Peak resident memory of the particles and what grows with them [B]: kBaseBytes, the larger
+  /// of the particles' and the fine cell grid's share (they do not live at once), the tables
+  /// and the output grid.
   Real bytes = 0;
+  /// At least this many steps: time.end over the longest step, numerics.dt_max, which the run
+  /// also cuts to land on every output and probe time.
+  Real steps = 0;
+  Real snapshots = 0;      ///< output times, t = 0 included
+  Real probe_samples = 0;  ///< probe sample times, t = 0 included (0 without probes)
+  /// The records a run holds in memory as text until its end [B]: timeseries.csv (a row per
+  /// step) and the probe files (a row per sample), and the sections read back for their means.
+  Real series_bytes = 0;
+  Real disk_bytes = 0;     ///< written to the output folder by the whole run [B]
 };
 
 /// Peak resident memory of a run per particle [B], and of a run with (almost) none [B]: above
@@ -44,6 +55,13 @@ inline constexpr Real kBaseBytes = 32.0 * 1024 * 1024;
 inline constexpr Real kBytesPerCell = 60.0;
 inline constexpr Real kBytesPerTableNode = 16.0;
 inline constexpr Real kBytesPerGridNode = 120.0;
+/// On disk, per fluid particle of a .vtp snapshot (measured: 100 B at 57,000 particles, 135 B at
+/// 2,500), per particle of a checkpoint (166 B), per grid node of a .vti (64 B), and per
+/// number of a CSV row held as text (at most 16 digits and a comma) [B].
+inline constexpr Real kBytesPerSnapshotParticle = 140.0;
+inline constexpr Real kBytesPerCheckpointParticle = 170.0;
+inline constexpr Real kBytesPerGridNodeSnapshot = 70.0;
+inline constexpr Real kBytesPerCsvValue = 17.0;
 
 /// Particles and cells a run may have whatever the memory: the neighbour list and the cell
 /// grid index them with 32-bit integers.
@@ -61,10 +79,12 @@ struct MemoryRoom {
 };
 [[nodiscard]] std::optional<MemoryRoom> available_memory();
 
-/// Limits given on the command line; absent: the memory available, and no particle limit.
+/// Limits given on the command line; absent: the memory available, the free space of the
+/// output folder's file system, and no particle limit.
 struct ResourceLimits {
   std::optional<Real> max_bytes;      ///< --max-memory [B]
   std::optional<Real> max_particles;  ///< --max-particles
+  std::optional<Real> max_disk;       ///< --max-disk [B]
 };
 
 /// The memory limit a case is checked against: --max-memory, else available_memory().
@@ -73,6 +93,14 @@ struct ResourceLimits {
 /// Throws InputError, naming the case file, numerics.dx and its line, the estimate and the
 /// limit, if the estimate exceeds a limit (memory, --max-particles, the 32-bit indices).
 void check_footprint(const CaseSpec& spec, const Footprint& f, const ResourceLimits& limits);
+
+/// Free space for `dir` [B]: that of the file system of its nearest existing ancestor.
+[[nodiscard]] std::optional<Real> free_disk_space(const std::filesystem::path& dir);
+
+/// Throws InputError, naming output.interval and time.end, the estimate and the limit, if the
+/// run would write more than --max-disk, else more than the free space for `out_dir`.
+void check_disk(const CaseSpec& spec, const Footprint& f, const ResourceLimits& limits,
+                const std::filesystem::path& out_dir);
 
 /// "4G", "512M", "1.5GiB", "2000000000" -> bytes (K, M, G, T are powers of 1024). Throws
 /// InputError naming `option` for anything else or a size that is not positive.

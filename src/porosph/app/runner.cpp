@@ -392,7 +392,9 @@ RunResult run_case(const CaseSpec& spec_in, const RunOptions& opt) {
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
 
   // A case that would not fit is refused before a particle is placed.
-  check_footprint(spec, estimate_footprint(spec), opt.limits);
+  const Footprint footprint = estimate_footprint(spec);
+  check_footprint(spec, footprint, opt.limits);
+  check_disk(spec, footprint, opt.limits, spec.output.directory);
   Simulation sim(spec);  // all input errors surface here, before anything is written
   RunResult result;
   result.out_dir = spec.output.directory;

@@ -734,6 +734,8 @@ OutputSpec read_output(const MapReader& m) {
   OutputSpec o;
   o.directory = m.get("directory", o.directory);
   o.interval = m.get("interval", o.interval);
+  o.interval_where = SourceRef{m.child("interval"), m.has("interval") ? m.field("interval").key_line
+                                                                      : m.line()};
   o.vtk = m.get("vtk", o.vtk);
   o.checkpoint_interval = m.get("checkpoint_interval", o.checkpoint_interval);
   if (m.has("grid")) o.grid = read_grid(m.map("grid"));
@@ -780,7 +782,12 @@ FlowSpec read_flow(const MapReader& m) {
   return f;
 }
 
-TimeSpec read_time(const MapReader& m) { return TimeSpec{m.required<Real>("end")}; }
+TimeSpec read_time(const MapReader& m) {
+  TimeSpec t;
+  t.end = m.required<Real>("end");
+  t.end_where = SourceRef{m.child("end"), m.field("end").key_line};
+  return t;
+}
 
 // ---------------------------------------------------------------------------------------------
 // Region lists

@@ -182,6 +182,7 @@ struct OutputSpec {
   bool vtk = true;                   ///< write .vtp/.pvd particle snapshots
   Real checkpoint_interval = 0;      ///< simulated time between checkpoints [s]; 0: none periodic
   std::optional<GridSpec> grid;      ///< output.grid; absent: no gridded fields
+  SourceRef interval_where;          ///< output.interval in the case file (or the output map)
 };
 
 /// probes.points[i]: one sampling point.
@@ -251,6 +252,7 @@ struct FlowSpec {
 /// time
 struct TimeSpec {
   Real end = 1.0;  ///< simulated end time [s]
+  SourceRef end_where;  ///< time.end in the case file (messages about what it gives)
 };
 
 struct CaseSpec {

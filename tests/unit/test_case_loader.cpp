@@ -554,6 +554,9 @@ const BadCase kBadCases[] = {
               "porosity: 0.4, d50: 0.01}\n",
      "porous[0].polygon", "edges [0]-[1] ([0.6, 0.6] to [0.9, 0.6]) and [1]-[2] ([0.9, 0.6] to "
      "[0.8, 0.6]) overlap up to [0.8, 0.6]", 6},
+    {"section_count_huge",
+     MIN_CASE "probes: {sections: [{name: s, x: 0.5, y_min: 0.1, y_max: 0.9, count: 1000000}]}\n",
+     "probes.sections[0].count", "must be in [2, 100000], got 1000000", 5},
     {"polygon_vertex_bad", MIN_CASE "walls:\n  - polygon: [[0, 0], [1, 0], 7]\n",
      "walls[0].polygon[2]", "expected a list of 2 numbers", 6},
     {"fluid_outside_domain",

@@ -69,6 +69,7 @@ add_test(NAME fuzz_corpus_replay
 # a huge file, deep nesting: exit 2 with a message, never "unexpected error", nothing written.
 add_test(NAME hostile_input
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/python/test_hostile_input.py
-                 $<TARGET_FILE:porosph> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/hostile_input)
+                 $<TARGET_FILE:porosph> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/hostile_input
+                 $<$<BOOL:${POROSPH_SANITIZE}>:--sanitized>)
 set_tests_properties(fuzz_corpus_replay hostile_input PROPERTIES LABELS unit
                      ENVIRONMENT OMP_NUM_THREADS=1)

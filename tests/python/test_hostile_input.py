@@ -7,6 +7,9 @@ valid cases); "unexpected error" is never printed; a refused `run` writes nothin
 memory estimate of `check` is above the peak resident memory of a short run, within a factor 2.
 
 Usage (as ctest runs it): test_hostile_input.py <porosph-binary> <source-dir> <scratch-dir>
+                                                  [--sanitized]
+--sanitized (make test-asan): the binary's peak RSS is not compared with the estimate, which is
+for the release build (AddressSanitizer's shadow memory and redzones take some 3 times more).
 """
 
 import pathlib
@@ -219,12 +222,15 @@ def disk_estimate_bounds_the_output(cli):
 
 def main():
     porosph, source, scratch = sys.argv[1], pathlib.Path(sys.argv[2]), pathlib.Path(sys.argv[3])
+    sanitized = "--sanitized" in sys.argv[4:]
     shutil.rmtree(scratch, ignore_errors=True)
     scratch.mkdir(parents=True)
     cli = Cli(porosph, source, scratch)
     # the run first: the peak RSS of this script's children is then its own
-    checks = [memory_estimate_bounds_the_run, corpus_never_unexpected, absurd_spacings, polygons,
-              huge_and_deep, long_runs_and_many_outputs, disk_estimate_bounds_the_output]
+    checks = [corpus_never_unexpected, absurd_spacings, polygons, huge_and_deep,
+              long_runs_and_many_outputs, disk_estimate_bounds_the_output]
+    if not sanitized:
+        checks.insert(0, memory_estimate_bounds_the_run)
     try:
         for c in checks:
             c(cli)

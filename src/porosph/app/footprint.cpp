@@ -233,13 +233,15 @@ void check_footprint(const CaseSpec& spec, const Footprint& f, const ResourceLim
   if (room && f.bytes + f.series_bytes > room->bytes)
     throw InputError(fmt::format(
         "{}: {:.6g} s in steps of at most {:.6g} s (numerics.dt_max, output.interval, "
-        "probes.interval) makes at least {} steps and {} probe samples, whose records "
+        "probes.interval) makes at least {} steps{}, whose records "
         "(timeseries.csv, probes/) the run holds in memory: an estimated {}, which with the "
         "particles' {} is more than the limit of {} ({}); a shorter time.end or longer intervals",
         where(spec, spec.time.end_where, "time.end"), spec.time.end,
         std::min({spec.numerics.dt_max, spec.output.interval,
                   spec.probes.any() ? spec.probes.interval : spec.output.interval}),
-        count_text(f.steps), count_text(f.probe_samples), bytes_text(f.series_bytes),
+        count_text(f.steps),
+        f.probe_samples > 0 ? fmt::format(" and {} probe samples", count_text(f.probe_samples)) : "",
+        bytes_text(f.series_bytes),
         bytes_text(f.bytes), bytes_text(room->bytes), room->source));
   if (n > kMaxIndexable)
     throw InputError(fmt::format("{}: {}, more than the {} a run can index (32-bit indices); "

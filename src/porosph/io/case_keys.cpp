@@ -16,7 +16,8 @@ void add_shape_keys(std::vector<CaseKeyDoc>& k, const std::string& base, const s
                "> box.min on each axis"});
   k.push_back({base + ".polygon", "list of [real, real]", "m", "-",
                "Simple polygon " + what + ", vertices in order, closed implicitly.",
-               ">= 3 vertices, non-zero area"});
+               "3 to 10000 vertices, non-zero area, simple (no vertex twice, no edges crossing "
+               "or touching)"});
 }
 
 std::vector<CaseKeyDoc> top_keys() {

@@ -122,7 +122,7 @@ TEST(Probes, CaseKeyValidationErrors) {
       {"probes:\n  points:\n    - {name: a, at: [0.1, 0.1]}\n    - {name: a, at: [0.2, 0.2]}\n",
        "case.yaml:9: probes.points[1].name: name 'a' is already used by probes.points[0]"},
       {"probes:\n  sections: [{name: s, x: 0.1, y_min: 0, y_max: 0.5, count: 1}]\n",
-       "case.yaml:7: probes.sections[0].count: must be >= 2, got 1"},
+       "case.yaml:7: probes.sections[0].count: must be in [2, 100000], got 1"},
       {"probes:\n  sections: [{name: s, x: 0.1, y_min: 0.5, y_max: 0.2, count: 3}]\n",
        "case.yaml:7: probes.sections[0].y_max: must be > y_min (0.5), got 0.2"},
       {"probes:\n  points: [{name: a, at: [1.5, 0.1]}]\n",

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <limits>
 #include <string>
@@ -289,6 +290,47 @@ TEST(Footprint, AbsurdSpacingIsRefusedNamingDxTheEstimateAndTheLimit) {
   expect_has(test::message_of<InputError>(
                  [&] { check_footprint(fine, estimate_footprint(fine), limits); }),
              "more than --max-particles 1,000");
+}
+
+TEST(Footprint, OverflowingCoordinatesAreBeyondEveryLimit) {
+  // box sides of 2e308 overflow to inf, and the porous lattice's difference to NaN: refused,
+  // never estimated as 0
+  const CaseSpec spec = load_case_from_string(
+      "domain: {min: [-1.0e+308, -1.0e+308], max: [1.0e+308, 1.0e+308]}\n"
+      "numerics: {dx: 1.0e+300}\ntime: {end: 1}\n"
+      "fluid: [{box: {min: [-1.0e+308, -1.0e+308], max: [1.0e+308, 1.0e+308]}}]\n"
+      "porous: [{box: {min: [-1.0e+308, -1.0e+308], max: [1.0e+308, 1.0e+308]}, porosity: 0.5, "
+      "d50: 0.01}]\n",
+      "huge.yaml");
+  const Footprint f = estimate_footprint(spec);
+  EXPECT_TRUE(std::isinf(f.particles.fluid)) << f.particles.fluid;
+  ResourceLimits limits;
+  limits.max_bytes = 1e300;
+  expect_has(test::message_of<InputError>([&] { check_footprint(spec, f, limits); }),
+             "huge.yaml:2: numerics.dx: 1e+300 m gives an estimated inf particles");
+}
+
+TEST(Footprint, ThinSlantedPolygonIsRefusedForItsBoundingBox) {
+  // 5 m^2 of water in a 1000 m x 1000 m bounding box: 200,000 particles, and 4e10 lattice
+  // points to test at dx = 5 mm (minutes); at dx = 5 cm it is 4e8 and goes on to the filling
+  const std::string yaml =
+      "domain: {min: [0, 0], max: [1000, 1000]}\nnumerics: {dx: 0.005}\ntime: {end: 1}\n"
+      "fluid: [{polygon: [[0, 0], [1000, 999.99], [1000, 1000]]}]\n";
+  const CaseSpec spec = load_case_from_string(yaml, "thin.yaml");
+  const Footprint f = estimate_footprint(spec);
+  EXPECT_NEAR(f.particles.fluid, 2e5, 1.0);
+  EXPECT_NEAR(f.lattice_tests, 4e10, 1.0);
+  expect_has(test::message_of<InputError>([&] { check_footprint(spec, f, ResourceLimits{}); }),
+             "thin.yaml:2: numerics.dx: 0.005 m makes the filling test 4e+10 lattice points for "
+             "200,000 particles");
+  // (the memory limit lifted: the overlap check's dx / 2 cell grid over this domain alone would
+  // take 96 GB at dx = 5 cm, and is refused for it otherwise)
+  const CaseSpec coarse =
+      load_case_from_string(test::replace_once(yaml, "dx: 0.005", "dx: 0.05"), "thin.yaml");
+  ResourceLimits lifted;
+  lifted.max_bytes = 1e12;
+  EXPECT_NO_THROW(check_footprint(coarse, estimate_footprint(coarse), lifted));
+  EXPECT_GT(estimate_footprint(coarse).bytes, 80e9);
 }
 
 TEST(Footprint, ByteSizesParse) {

@@ -32,15 +32,23 @@ Real lattice_points(const Shape& s, Real dx) {
   return shape_area(s) / (dx * dx);
 }
 
+/// Lattice points fill_shape tests for a polygon: its bounding box's (a box's are all kept).
+Real bounding_lattice(const Shape& s, Real dx) {
+  if (std::holds_alternative<BoxShape>(s)) return 0;
+  const BoxShape b = shape_bounds(s);
+  return cells_along(b.hi[0] - b.lo[0], dx) * cells_along(b.hi[1] - b.lo[1], dx);
+}
+
 /// Fluid particles of one region, as fluid_positions (app/simulation.cpp) lays them: the dx
 /// lattice less its points in each porous zone, plus each zone's lattice of spacing dx / sqrt(n)
 /// over the overlap of the region's and the zone's bounding boxes, its cells rounded per axis.
 /// Where both the region and a zone are non-convex polygons their overlap is not known here,
 /// and the zone is counted as clear water (more particles: an upper bound). Overlapping zones
 /// are counted each in full.
-Real fluid_particles(const CaseSpec& spec, const FluidRegionSpec& f) {
+Real fluid_particles(const CaseSpec& spec, const FluidRegionSpec& f, Real& tests) {
   const Real dx = spec.numerics.dx;
   Real count = lattice_points(f.shape, dx);
+  tests += bounding_lattice(f.shape, dx);
   const BoxShape fb = shape_bounds(f.shape);
   for (const PorousZoneSpec& z : spec.porous) {
     if (z.porosity >= 1.0) continue;
@@ -65,8 +73,9 @@ Real fluid_particles(const CaseSpec& spec, const FluidRegionSpec& f) {
     const Real cells = std::max(1.0, std::round((hi[0] - lo[0]) / s)) *
                        std::max(1.0, std::round((hi[1] - lo[1]) / s));
     count += cells * share - removed;
+    tests += cells;
   }
-  return std::max(0.0, count);
+  return std::isnan(count) ? count : std::max(0.0, count);
 }
 
 Real wall_particles_of(const CaseSpec& spec, const WallRegionSpec& w) {
@@ -181,8 +190,12 @@ std::optional<Real> read_cgroup_room() {
 
 Footprint estimate_footprint(const CaseSpec& spec) {
   Footprint f;
-  for (const FluidRegionSpec& r : spec.fluid) f.particles.fluid += fluid_particles(spec, r);
-  for (const WallRegionSpec& w : spec.walls) f.particles.wall += wall_particles_of(spec, w);
+  for (const FluidRegionSpec& r : spec.fluid)
+    f.particles.fluid += fluid_particles(spec, r, f.lattice_tests);
+  for (const WallRegionSpec& w : spec.walls) {
+    f.particles.wall += wall_particles_of(spec, w);
+    if (w.kind == WallKind::solid) f.lattice_tests += bounding_lattice(w.shape, spec.numerics.dx);
+  }
   const Real cell = 0.5 * spec.numerics.dx;
   f.cells = std::ceil((spec.domain.hi[0] - spec.domain.lo[0]) / cell) *
             std::ceil((spec.domain.hi[1] - spec.domain.lo[1]) / cell);
@@ -193,6 +206,12 @@ Footprint estimate_footprint(const CaseSpec& spec) {
   f.bytes = kBaseBytes + std::max(kBytesPerParticle * f.particles.total(), kBytesPerCell * f.cells) +
             kBytesPerTableNode * f.table_nodes + kBytesPerGridNode * f.grid_nodes;
   add_series(spec, f);
+  // Coordinates near the largest doubles overflow areas to inf and differences of them to NaN;
+  // either is beyond every limit (check_footprint refuses it), never 0.
+  for (Real* v : {&f.particles.fluid, &f.particles.wall, &f.cells, &f.table_nodes,
+                  &f.lattice_tests, &f.bytes,
+                  &f.steps, &f.snapshots, &f.probe_samples, &f.series_bytes, &f.disk_bytes})
+    if (!std::isfinite(*v)) *v = std::numeric_limits<Real>::infinity();
   return f;
 }
 
@@ -222,6 +241,13 @@ void check_footprint(const CaseSpec& spec, const Footprint& f, const ResourceLim
   if (limits.max_particles && n > *limits.max_particles)
     throw InputError(fmt::format("{}: {}, more than --max-particles {}", where_dx(spec), gives,
                                  count_text(*limits.max_particles)));
+  if (f.lattice_tests > kMaxLatticeTests && f.lattice_tests > 10 * n)
+    throw InputError(fmt::format(
+        "{}: {:.6g} m makes the filling test {} lattice points for {} particles (the bounding "
+        "boxes of the polygons and of the porous lattices), more than the {} it may test; a "
+        "larger dx, or polygons that fill more of their bounding box (split a long slanted one)",
+        where_dx(spec), spec.numerics.dx, count_text(f.lattice_tests), count_text(n),
+        count_text(kMaxLatticeTests)));
   const std::optional<MemoryRoom> room = memory_limit(limits);
   if (room && f.bytes > room->bytes)
     throw InputError(fmt::format(

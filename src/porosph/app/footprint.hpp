@@ -29,6 +29,10 @@ struct Footprint {
   Real cells = 0;        ///< cells of the finest cell grid over the domain (dx / 2, the overlap check)
   Real table_nodes = 0;  ///< nodes of the kernel-porosity tables (numerics.porosity_reference: kernel)
   Real grid_nodes = 0;   ///< nodes of output.grid
+  /// Lattice points the filling tests for containment: the bounding-box lattice of each polygon
+  /// region, and each porous lattice over its overlap box. A thin slanted polygon holds few
+  /// particles and a vast bounding box.
+  Real lattice_tests = 0;
   /// Peak resident memory of the particles and what grows with them [B]: kBaseBytes, the larger
   /// of the particles' and the fine cell grid's share (they do not live at once), the tables
   /// and the output grid.
@@ -66,6 +70,9 @@ inline constexpr Real kBytesPerCsvValue = 17.0;
 /// Particles and cells a run may have whatever the memory: the neighbour list and the cell
 /// grid index them with 32-bit integers.
 inline constexpr Real kMaxIndexable = 2147483647.0;
+
+/// Lattice points the filling may test (Footprint::lattice_tests): some minutes of work.
+inline constexpr Real kMaxLatticeTests = 1e10;
 
 /// The estimate, from the case alone (no allocation that grows with dx).
 [[nodiscard]] Footprint estimate_footprint(const CaseSpec& spec);

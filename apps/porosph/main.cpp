@@ -55,6 +55,7 @@ int check_case(const std::string& file, const porosph::ResourceLimits& limits) {
   // Before any particle is placed: a case that would not fit is refused here.
   const porosph::Footprint f = porosph::estimate_footprint(spec);
   porosph::check_footprint(spec, f, limits);
+  porosph::check_disk(spec, f, limits, spec.output.directory);
   const std::optional<porosph::MemoryRoom> room = porosph::memory_limit(limits);
   fmt::print("{}: estimated before filling: {} fluid, {} wall particles; memory of a run {} "
              "(limit {})\n",

@@ -20,6 +20,9 @@ import subprocess
 import sys
 
 DAMBREAK = "cases/dambreak.yaml"
+# Where the memory limit comes from (app/footprint.cpp, available_memory): the least of these.
+ROOM = (r"(MemAvailable in /proc/meminfo|the room under this cgroup's memory\.max|"
+        r"the address-space limit \(ulimit -v\))")
 
 
 class CheckFailed(Exception):
@@ -90,15 +93,15 @@ def absurd_spacings(cli):
             out = cli.scratch / f"out_{dx}_{cmd}"
             args = (cmd, f) if cmd == "check" else (cmd, f, "--out", out, "--quiet")
             err = cli.refused(f"{cmd} dx {dx}", [rf"{f}:8: numerics\.dx: ", estimate,
-                                                 r"more than the limit of [0-9.]+ GiB "
-                                                 r"\(MemAvailable in /proc/meminfo"], *args)
+                                                 r"more than the limit of [0-9.]+ [GM]iB "
+                                                 rf"\({ROOM}\)"], *args)
             check(not out.exists(), f"run dx {dx}: {out} was created")
             check(len(err) < 600, f"dx {dx}: message of {len(err)} characters")
     # the same case at its own dx passes, and the limits of the command line refuse it
     rc, out, err = cli.call("check", cli.source / DAMBREAK)
     check(rc == 0, f"check dambreak: exit {rc}\n{err}")
     m = re.search(r"estimated before filling: 800 fluid, 600 wall particles; memory of a run "
-                  r"([0-9.]+) MiB \(limit [0-9.]+ GiB, MemAvailable in /proc/meminfo\)", out)
+                  rf"([0-9.]+) MiB \(limit [0-9.]+ [GM]iB, {ROOM}\)", out)
     check(m, f"check dambreak: no estimate line:\n{out}")
     # 32 MiB at start and 4000 B per particle (app/footprint.hpp)
     check(abs(float(m.group(1)) - (32 + 1400 * 4000 / 2**20)) < 0.1,
@@ -142,7 +145,7 @@ def huge_and_deep(cli):
         out.write("name: huge\nfluid:\n")
         line = "  - {box: {min: [0, 0], max: [1, 1]}}\n"
         out.write(line * (5 * 2**20 // len(line)))
-    cli.refused("huge file", [rf"{big}: the case file has [0-9]+ bytes, more than the 4194304"],
+    cli.refused("huge file", [rf"{big}: the case file has [0-9]+ bytes, more than the 2097152"],
                 "check", big)
     deep = cli.case("deep.yaml", "numerics: " + "[" * 100000 + "]" * 100000 + "\n")
     cli.refused("deep nesting", [rf"{deep}"], "check", deep)
@@ -191,7 +194,7 @@ def long_runs_and_many_outputs(cli):
     cli.refused("output.interval 1e-8", [rf"{f}:16: output\.interval: 1e-08 s up to "
                                          r"time\.end 0\.4 s gives 40,000,001 snapshots of 800 fluid "
                                            r"particles: an estimated [0-9.]+ GiB written to "
-                                           rf"'{out}', more than the [0-9.]+ GiB free there"],
+                                           rf"'{out}', more than the [0-9.]+ [GMT]iB free there"],
                 "run", f, "--out", out, "--quiet")
     check(not out.exists(), f"{out} was created")
     cli.refused("--max-disk", [r"more than the limit of 1\.0 MiB \(--max-disk\)"],

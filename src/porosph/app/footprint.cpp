@@ -7,7 +7,6 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
-#include <sstream>
 
 #include "porosph/app/geometry.hpp"
 #include "porosph/core/error.hpp"

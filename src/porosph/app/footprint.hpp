@@ -105,7 +105,8 @@ void check_footprint(const CaseSpec& spec, const Footprint& f, const ResourceLim
 [[nodiscard]] std::optional<Real> free_disk_space(const std::filesystem::path& dir);
 
 /// Throws InputError, naming output.interval and time.end, the estimate and the limit, if the
-/// run would write more than --max-disk, else more than the free space for `out_dir`.
+/// run would write more than --max-disk, else more than the free space for `out_dir` (check
+/// and run alike: check with the case's output.directory).
 void check_disk(const CaseSpec& spec, const Footprint& f, const ResourceLimits& limits,
                 const std::filesystem::path& out_dir);
 

@@ -149,17 +149,9 @@ bool on_periodic_seam(const Vec2& a, const Vec2& b, const DomainSpec& d) {
 
 /// Outward normal of the edge of a shape nearest to p (edges on periodic seams skipped).
 Vec2 nearest_face_normal(const Shape& s, const Vec2& p, const DomainSpec& domain) {
-  std::vector<Vec2> v;
-  if (const auto* b = std::get_if<BoxShape>(&s)) {
-    v = {b->lo, Vec2{{b->hi[0], b->lo[1]}}, b->hi, Vec2{{b->lo[0], b->hi[1]}}};
-  } else {
-    v = std::get<PolygonShape>(s).vertices;
-  }
+  const std::vector<Vec2> v = outline(s);
   // Orientation: positive signed area means counter-clockwise, outward normal = (dy, -dx).
-  Real area2 = 0;
-  for (std::size_t i = 0, j = v.size() - 1; i < v.size(); j = i++)
-    area2 += v[j][0] * v[i][1] - v[i][0] * v[j][1];
-  const Real orient = area2 >= 0 ? 1.0 : -1.0;
+  const Real sense = signed_area(v) >= 0 ? 1.0 : -1.0;
   Real best = std::numeric_limits<Real>::max();
   Vec2 normal{};
   for (std::size_t i = 0, j = v.size() - 1; i < v.size(); j = i++) {
@@ -170,7 +162,7 @@ Vec2 nearest_face_normal(const Shape& s, const Vec2& p, const DomainSpec& domain
     const Real d = norm(p - (v[j] + t * e));
     if (d < best - 1e-12) {
       best = d;
-      normal = unit(Vec2{{orient * e[1], -orient * e[0]}});
+      normal = unit(Vec2{{sense * e[1], -sense * e[0]}});
     }
   }
   return normal;

@@ -1,6 +1,7 @@
 #include "porosph/io/case_loader.hpp"
 
 #include <fmt/format.h>
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -25,6 +26,11 @@ namespace {
 // ---------------------------------------------------------------------------------------------
 // Messages
 // ---------------------------------------------------------------------------------------------
+
+/// A case file is a few kB (a 10000-vertex polygon some 250 kB); yaml-cpp's nodes take up to
+/// some 140 times the text in memory (a 4 MiB file of small maps: 590 MB, 5 s), so a file
+/// beyond this is refused before it is read.
+constexpr std::uintmax_t kMaxCaseFileBytes = 2u << 20;
 
 /// What the messages of one load name as the file, and the key being read (so that an
 /// exception from the YAML library or the allocator is reported at its key).
@@ -905,7 +911,7 @@ std::string read_probe_name(const MapReader& m) {
     if (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.') continue;
     f.fail(fmt::format("'{}' may hold only letters, digits, '_', '-' and '.' (it names a CSV "
                        "column or file)",
-                       name));
+                       printable(name)));
   }
   if (name == "points") f.fail("'points' is reserved (probes/points.csv)");
   return name;
@@ -1191,6 +1197,12 @@ YAML::Node parse_yaml(const Ctx& ctx, const std::string& text) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    // yaml-cpp's guard against a stack overflow; its own message says "bad file"
+    fail_at(ctx, e.mark.line + 1, "",
+            fmt::format("YAML syntax error: lists and maps nested {} deep, more than the parser "
+                        "takes",
+                        e.depth()));
   } catch (const YAML::ParserException& e) {
     fail_at(ctx, e.mark.line + 1, "", "YAML syntax error: " + e.msg);
   }
@@ -1414,10 +1426,6 @@ CaseSpec load_case_from_string(const std::string& yaml_text, const std::string& 
             "YAML error: " + e.msg);
   }
 }
-
-/// A case file is a few kB (a 10000-vertex polygon some 250 kB); YAML nodes take some 50 times
-/// the text in memory, so a file beyond this is refused before it is read.
-constexpr std::uintmax_t kMaxCaseFileBytes = 4u << 20;
 
 CaseSpec load_case(const std::filesystem::path& file) {
   const Ctx ctx{file.string(), {}, 0};

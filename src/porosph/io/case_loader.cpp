@@ -1200,8 +1200,8 @@ YAML::Node parse_yaml(const Ctx& ctx, const std::string& text) {
   } catch (const YAML::DeepRecursion& e) {
     // yaml-cpp's guard against a stack overflow; its own message says "bad file"
     fail_at(ctx, e.mark.line + 1, "",
-            fmt::format("YAML syntax error: lists and maps nested {} deep, more than the parser "
-                        "takes",
+            fmt::format("YAML syntax error: lists and maps nested deeper than the parser takes "
+                        "(it stopped at depth {})",
                         e.depth()));
   } catch (const YAML::ParserException& e) {
     fail_at(ctx, e.mark.line + 1, "", "YAML syntax error: " + e.msg);

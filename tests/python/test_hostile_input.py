@@ -78,6 +78,8 @@ def corpus_never_unexpected(cli):
         check("unexpected error" not in err, f"corpus {f.name}: unexpected error:\n{err}")
         if rc == 2:
             check(err.startswith(f"porosph: error: {f}"), f"corpus {f.name}: message:\n{err}")
+            check(err.endswith("\n") and err[:-1].isprintable(),
+                  f"corpus {f.name}: the message quotes unprintable bytes:\n{err!r}")
         counts[rc] += 1
     check(counts[0] >= 4 and counts[2] >= 6, f"corpus outcomes {counts}")
     print(f"  corpus: {counts[0]} accepted, {counts[2]} refused, of {len(files)}")

@@ -59,11 +59,12 @@ std::string num(Real v) { return fmt::format("{}", v); }
 std::string vec_text(const Vec2& v) { return fmt::format("[{}, {}]", v[0], v[1]); }
 
 /// Text of the file as a message may quote it: control and non-ASCII bytes escaped (\xNN), cut
-/// after 60 characters, so that a binary file or a megabyte scalar gives a readable line.
-std::string printable(const std::string& text) {
+/// after `limit` characters, so that a binary file or a megabyte scalar gives a readable line.
+/// yaml-cpp's own messages quote the byte they stop at ("unknown escape character: \0").
+std::string printable(const std::string& text, std::size_t limit = 60) {
   std::string out;
   for (const char ch : text) {
-    if (out.size() >= 60) return out + "...";
+    if (out.size() >= limit) return out + "...";
     const auto c = static_cast<unsigned char>(ch);
     out += c >= 0x20 && c < 0x7f ? std::string(1, ch) : fmt::format("\\x{:02x}", c);
   }
@@ -1204,7 +1205,7 @@ YAML::Node parse_yaml(const Ctx& ctx, const std::string& text) {
                         "(it stopped at depth {})",
                         e.depth()));
   } catch (const YAML::ParserException& e) {
-    fail_at(ctx, e.mark.line + 1, "", "YAML syntax error: " + e.msg);
+    fail_at(ctx, e.mark.line + 1, "", "YAML syntax error: " + printable(e.msg, 200));
   }
   if (!root.IsDefined() || root.IsNull()) fail_at(ctx, 0, "", "the case file is empty");
   if (!root.IsMap()) {
@@ -1423,7 +1424,7 @@ CaseSpec load_case_from_string(const std::string& yaml_text, const std::string& 
             fmt::format("too large to be read here ({})", e.what()));
   } catch (const YAML::Exception& e) {
     fail_at(ctx, e.mark.is_null() ? ctx.at_line : e.mark.line + 1, ctx.at_path,
-            "YAML error: " + e.msg);
+            "YAML error: " + printable(e.msg, 200));
   }
 }
 

@@ -16,7 +16,8 @@ void add_shape_keys(std::vector<CaseKeyDoc>& k, const std::string& base, const s
                "> box.min on each axis"});
   k.push_back({base + ".polygon", "list of [real, real]", "m", "-",
                "Simple polygon " + what + ", vertices in order, closed implicitly.",
-               ">= 3 vertices, non-zero area"});
+               "3 to 10000 vertices, non-zero area, simple (no vertex twice, no edges crossing "
+               "or touching)"});
 }
 
 std::vector<CaseKeyDoc> top_keys() {
@@ -275,7 +276,8 @@ std::vector<CaseKeyDoc> probe_keys() {
       {"probes.sections[].y_max", "real", "m", "required", "Height of the highest point (inside the domain, above y_min).",
        ""},
       {"probes.sections[].count", "integer", "-", "required",
-       "Number of points, both ends included.", ">= 2"},
+       "Number of points, both ends included (each is a row of probes/<name>.csv per sample).",
+       "[2, 100000]"},
       {"probes.averaging", "map", "-", "the whole run",
        "Time window of the mean and RMS profiles of the sections.", ""},
       {"probes.averaging.start", "real", "s", "required", "Start of the window.", ">= 0"},

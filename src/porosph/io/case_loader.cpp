@@ -1,6 +1,7 @@
 #include "porosph/io/case_loader.hpp"
 
 #include <fmt/format.h>
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -9,8 +10,11 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <new>
+#include <optional>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "porosph/core/error.hpp"
 #include "porosph/io/case_keys.hpp"
@@ -23,9 +27,22 @@ namespace {
 // Messages
 // ---------------------------------------------------------------------------------------------
 
-/// What the messages of one load name as the file.
+/// A case file is a few kB (a 10000-vertex polygon some 250 kB); yaml-cpp's nodes take up to
+/// some 140 times the text in memory (a 4 MiB file of small maps: 590 MB, 5 s), so a file
+/// beyond this is refused before it is read.
+constexpr std::uintmax_t kMaxCaseFileBytes = 2u << 20;
+
+/// What the messages of one load name as the file, and the key being read (so that an
+/// exception from the YAML library or the allocator is reported at its key).
 struct Ctx {
   std::string file;
+  mutable std::string at_path;
+  mutable int at_line = 0;
+
+  void reading(const std::string& path, int line) const {
+    at_path = path;
+    at_line = line;
+  }
 };
 
 [[noreturn]] void fail_at(const Ctx& ctx, int line, const std::string& path,
@@ -41,6 +58,19 @@ std::string num(Real v) { return fmt::format("{}", v); }
 
 std::string vec_text(const Vec2& v) { return fmt::format("[{}, {}]", v[0], v[1]); }
 
+/// Text of the file as a message may quote it: control and non-ASCII bytes escaped (\xNN), cut
+/// after `limit` characters, so that a binary file or a megabyte scalar gives a readable line.
+/// yaml-cpp's own messages quote the byte they stop at ("unknown escape character: \0").
+std::string printable(const std::string& text, std::size_t limit = 60) {
+  std::string out;
+  for (const char ch : text) {
+    if (out.size() >= limit) return out + "...";
+    const auto c = static_cast<unsigned char>(ch);
+    out += c >= 0x20 && c < 0x7f ? std::string(1, ch) : fmt::format("\\x{:02x}", c);
+  }
+  return out;
+}
+
 std::string describe(const YAML::Node& node) {
   switch (node.Type()) {
     case YAML::NodeType::Null:
@@ -50,7 +80,7 @@ std::string describe(const YAML::Node& node) {
     case YAML::NodeType::Map:
       return "a map";
     case YAML::NodeType::Scalar:
-      return fmt::format("'{}'", node.Scalar());
+      return fmt::format("'{}'", printable(node.Scalar()));
     default:
       return "an undefined value";
   }
@@ -207,7 +237,9 @@ void expect_list(const Field& f, std::size_t size, const char* what) {
 }
 
 Field item(const Field& f, std::size_t i) {
-  return Field{f.ctx, f.node[i], fmt::format("{}[{}]", f.path, i), line_of(f.node)};
+  Field out{f.ctx, f.node[i], fmt::format("{}[{}]", f.path, i), line_of(f.node)};
+  f.ctx.reading(out.path, line_of(out.node));
+  return out;
 }
 
 void decode(const Field& f, Vec2& out) {
@@ -239,6 +271,7 @@ class MapReader {
         line_(parent_line) {
     if (absent(node)) return;
     line_ = line_of(node_);
+    ctx_.reading(path_, line_);
     if (!node_.IsMap()) fail_at(ctx_, line_, path_, "expected a map, got " + describe(node_));
     check_keys();
   }
@@ -255,6 +288,7 @@ class MapReader {
   [[nodiscard]] Field field(const std::string& key) const {
     if (!has(key)) fail_at(ctx_, line_, child(key), "required key is missing");
     used_.insert(key);
+    ctx_.reading(child(key), key_line(key));
     return Field{ctx_, node_[key], child(key), key_line(key)};
   }
 
@@ -304,11 +338,11 @@ class MapReader {
       const int at = line_of(kv.first);
       if (!kv.first.IsScalar()) fail_at(ctx_, at, path_, "a key must be a plain name");
       const std::string key = kv.first.Scalar();
-      if (!seen.insert(key).second) fail_at(ctx_, at, child(key), "duplicate key");
+      if (!seen.insert(key).second) fail_at(ctx_, at, child(printable(key)), "duplicate key");
       if (std::find(known.begin(), known.end(), key) != known.end()) continue;
       const std::string hint = suggestion(key, known);
       fail_at(
-          ctx_, at, child(key),
+          ctx_, at, child(printable(key)),
           hint.empty() ? "unknown key (known here: " + join(known) + ")" : "unknown key" + hint);
     }
   }
@@ -423,7 +457,7 @@ E read_choice(const MapReader& m, const std::string& key, const Choices<E, N>& t
   for (const auto& c : table) {
     if (given == c.name) return c.value;
   }
-  f.fail(fmt::format("unknown choice '{}', allowed: {}{}", given, join(names),
+  f.fail(fmt::format("unknown choice '{}', allowed: {}{}", printable(given), join(names),
                      suggestion(given, names)));
 }
 
@@ -465,8 +499,91 @@ std::array<Vec2, 2> bounds_of(const std::vector<Vec2>& v) {
   return b;
 }
 
+/// Twice the signed area of the triangle a, b, c: > 0 when c lies left of a -> b, 0 collinear.
+Real orient(const Vec2& a, const Vec2& b, const Vec2& c) {
+  return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+}
+
+/// For c collinear with a-b: whether it lies on the closed segment.
+bool on_segment(const Vec2& a, const Vec2& b, const Vec2& c) {
+  return std::min(a[0], b[0]) <= c[0] && c[0] <= std::max(a[0], b[0]) &&
+         std::min(a[1], b[1]) <= c[1] && c[1] <= std::max(a[1], b[1]);
+}
+
+/// Where the closed segments p0-p1 and q0-q1 meet, if they do; `crossing`: at a point inside
+/// both (else one touches the other with an end).
+struct Contact {
+  Vec2 at;
+  bool crossing;
+};
+
+std::optional<Contact> segments_meet(const Vec2& p0, const Vec2& p1, const Vec2& q0,
+                                     const Vec2& q1) {
+  const Real d0 = orient(q0, q1, p0), d1 = orient(q0, q1, p1);
+  const Real e0 = orient(p0, p1, q0), e1 = orient(p0, p1, q1);
+  if (((d0 > 0 && d1 < 0) || (d0 < 0 && d1 > 0)) && ((e0 > 0 && e1 < 0) || (e0 < 0 && e1 > 0)))
+    return Contact{p0 + (d0 / (d0 - d1)) * (p1 - p0), true};
+  if (d0 == 0 && on_segment(q0, q1, p0)) return Contact{p0, false};
+  if (d1 == 0 && on_segment(q0, q1, p1)) return Contact{p1, false};
+  if (e0 == 0 && on_segment(p0, p1, q0)) return Contact{q0, false};
+  if (e1 == 0 && on_segment(p0, p1, q1)) return Contact{q1, false};
+  return std::nullopt;
+}
+
+/// The fill (even-odd rule), the porous outline and the normals of a wall all assume that the
+/// outline goes round once: the checks are O(n^2) in the vertices, hence the limit.
+constexpr std::size_t kMaxPolygonVertices = 10000;
+
+/// Refuses a polygon that is not simple: a vertex given twice, two edges that cross or touch
+/// (other than consecutive edges at their common vertex), or an edge that folds back over the
+/// one before it. Edge k runs from vertex k to vertex k + 1 (the last back to vertex 0).
+void check_simple(const Field& f, const std::vector<Vec2>& v) {
+  const std::size_t n = v.size();
+  const auto line_at = [&](std::size_t k) { return line_of(f.node[k]); };
+  const auto edge_text = [&](std::size_t k) {
+    return fmt::format("[{}]-[{}] ({} to {})", k, (k + 1) % n, vec_text(v[k]),
+                       vec_text(v[(k + 1) % n]));
+  };
+  for (std::size_t j = 1; j < n; ++j) {
+    for (std::size_t i = 0; i < j; ++i) {
+      if (v[i].c != v[j].c) continue;
+      fail_at(f.ctx, line_at(j), f.path,
+              fmt::format("is not a simple polygon: vertex [{}] repeats vertex [{}] {}; the "
+                          "outline must go round once without touching itself",
+                          j, i, vec_text(v[j])));
+    }
+  }
+  for (std::size_t j = 1; j < n; ++j) {
+    for (std::size_t i = 0; i < j; ++i) {
+      const bool follows = j == i + 1 || (i == 0 && j == n - 1);
+      const Vec2 &a = v[i], &b = v[(i + 1) % n], &c = v[j], &d = v[(j + 1) % n];
+      std::optional<Contact> at;
+      if (!follows) {
+        at = segments_meet(a, b, c, d);
+      } else {
+        // consecutive edges share one vertex; they overlap only if the second folds back
+        const Vec2& s = j == i + 1 ? b : a;  // the shared vertex
+        const Vec2& p = j == i + 1 ? a : b;  // the other end of edge i
+        const Vec2& q = j == i + 1 ? d : c;  // the other end of edge j
+        if (orient(p, s, q) == 0 && dot(p - s, q - s) > 0)
+          at = Contact{norm2(p - s) < norm2(q - s) ? p : q, false};
+      }
+      if (!at) continue;
+      const char* how = follows ? "overlap up to" : at->crossing ? "cross at" : "touch at";
+      fail_at(f.ctx, line_at(j), f.path,
+              fmt::format("is not a simple polygon: edges {} and {} {} {}; the outline must go "
+                          "round once without crossing or touching itself",
+                          edge_text(i), edge_text(j), how, vec_text(at->at)));
+    }
+  }
+}
+
 PolygonShape read_polygon(const Field& f) {
   if (!f.node.IsSequence()) f.fail("expected a list of [x, y] vertices, got " + describe(f.node));
+  if (f.node.size() > kMaxPolygonVertices) {
+    f.fail(fmt::format("a polygon may have at most {} vertices, got {}", kMaxPolygonVertices,
+                       f.node.size()));
+  }
   PolygonShape poly;
   for (std::size_t i = 0; i < f.node.size(); ++i) decode(item(f, i), poly.vertices.emplace_back());
   if (poly.vertices.size() < 3) {
@@ -477,6 +594,7 @@ PolygonShape read_polygon(const Field& f) {
   if (!(std::abs(signed_area(poly.vertices)) > 1e-12 * scale) || scale <= 0) {
     f.fail("polygon has zero area");
   }
+  check_simple(f, poly.vertices);
   return poly;
 }
 
@@ -564,6 +682,7 @@ DampingSpec read_damping(const MapReader& m) {
 NumericsSpec read_numerics(const MapReader& m) {
   NumericsSpec n;
   n.dx = m.required<Real>("dx");
+  n.dx_where = SourceRef{m.child("dx"), m.field("dx").key_line};
   n.h_over_dx = m.get("h_over_dx", n.h_over_dx);
   n.kernel = read_choice(m, "kernel", kernel_choices(), n.kernel);
   n.h_scaling = read_choice(m, "h_scaling", h_scaling_choices(), n.h_scaling);
@@ -659,6 +778,8 @@ OutputSpec read_output(const MapReader& m) {
   OutputSpec o;
   o.directory = m.get("directory", o.directory);
   o.interval = m.get("interval", o.interval);
+  o.interval_where = SourceRef{m.child("interval"), m.has("interval") ? m.field("interval").key_line
+                                                                      : m.line()};
   o.vtk = m.get("vtk", o.vtk);
   o.checkpoint_interval = m.get("checkpoint_interval", o.checkpoint_interval);
   if (m.has("grid")) o.grid = read_grid(m.map("grid"));
@@ -705,7 +826,12 @@ FlowSpec read_flow(const MapReader& m) {
   return f;
 }
 
-TimeSpec read_time(const MapReader& m) { return TimeSpec{m.required<Real>("end")}; }
+TimeSpec read_time(const MapReader& m) {
+  TimeSpec t;
+  t.end = m.required<Real>("end");
+  t.end_where = SourceRef{m.child("end"), m.field("end").key_line};
+  return t;
+}
 
 // ---------------------------------------------------------------------------------------------
 // Region lists
@@ -758,7 +884,7 @@ void read_tank_sides(const Field& f, WallRegionSpec& w) {
     const std::string name = scalar_as<std::string>(s, "a side name");
     const auto it = std::find(names.begin(), names.end(), name);
     if (it == names.end()) {
-      s.fail(fmt::format("unknown side '{}', allowed: {}{}", name, join(names),
+      s.fail(fmt::format("unknown side '{}', allowed: {}{}", printable(name), join(names),
                          suggestion(name, names)));
     }
     bool& flag = *flags[static_cast<std::size_t>(it - names.begin())];
@@ -824,7 +950,7 @@ std::string read_probe_name(const MapReader& m) {
     if (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.') continue;
     f.fail(fmt::format("'{}' may hold only letters, digits, '_', '-' and '.' (it names a CSV "
                        "column or file)",
-                       name));
+                       printable(name)));
   }
   if (name == "points") f.fail("'points' is reserved (probes/points.csv)");
   return name;
@@ -1110,8 +1236,14 @@ YAML::Node parse_yaml(const Ctx& ctx, const std::string& text) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    // yaml-cpp's guard against a stack overflow; its own message says "bad file"
+    fail_at(ctx, e.mark.line + 1, "",
+            fmt::format("YAML syntax error: lists and maps nested deeper than the parser takes "
+                        "(it stopped at depth {})",
+                        e.depth()));
   } catch (const YAML::ParserException& e) {
-    fail_at(ctx, e.mark.line + 1, "", "YAML syntax error: " + e.msg);
+    fail_at(ctx, e.mark.line + 1, "", "YAML syntax error: " + printable(e.msg, 200));
   }
   if (!root.IsDefined() || root.IsNull()) fail_at(ctx, 0, "", "the case file is empty");
   if (!root.IsMap()) {
@@ -1342,18 +1474,37 @@ std::string flow_yaml(const FlowSpec& f) {
 // ---------------------------------------------------------------------------------------------
 
 CaseSpec load_case_from_string(const std::string& yaml_text, const std::string& source_name) {
-  const Ctx ctx{source_name};
-  return read_case(ctx, parse_yaml(ctx, yaml_text));
+  const Ctx ctx{source_name, {}, 0};
+  // Whatever the text, the caller sees a case or an InputError: the allocator's and the YAML
+  // library's exceptions are reported at the key being read (docs/reliability.md).
+  try {
+    return read_case(ctx, parse_yaml(ctx, yaml_text));
+  } catch (const std::bad_alloc&) {
+    fail_at(ctx, ctx.at_line, ctx.at_path, "out of memory while reading the case here");
+  } catch (const std::length_error& e) {
+    fail_at(ctx, ctx.at_line, ctx.at_path,
+            fmt::format("too large to be read here ({})", e.what()));
+  } catch (const YAML::Exception& e) {
+    fail_at(ctx, e.mark.is_null() ? ctx.at_line : e.mark.line + 1, ctx.at_path,
+            "YAML error: " + printable(e.msg, 200));
+  }
 }
 
 CaseSpec load_case(const std::filesystem::path& file) {
-  const Ctx ctx{file.string()};
+  const Ctx ctx{file.string(), {}, 0};
   std::error_code ec;
   if (!std::filesystem::exists(file, ec)) {
     fail_at(ctx, 0, "", "cannot read the case file: no such file");
   }
   if (!std::filesystem::is_regular_file(file, ec)) {
     fail_at(ctx, 0, "", "cannot read the case file: not a regular file");
+  }
+  const std::uintmax_t size = std::filesystem::file_size(file, ec);
+  if (!ec && size > kMaxCaseFileBytes) {
+    fail_at(ctx, 0, "",
+            fmt::format("the case file has {} bytes, more than the {} a case file may have (is it "
+                        "a case file?)",
+                        size, kMaxCaseFileBytes));
   }
   std::ifstream in(file, std::ios::binary);
   if (!in.is_open()) fail_at(ctx, 0, "", "cannot read the case file: cannot open it");

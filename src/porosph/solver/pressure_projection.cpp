@@ -34,7 +34,7 @@ constexpr Real kCompressionBand = 0.05;
 constexpr Real kCompressionRelaxation = 0.1;
 /// The fraction of its deviation from its neighbours' mean velocity that a free-surface
 /// particle loses a step (PressureProjection::correct).
-constexpr Real kSurfaceFilter = 0.1;
+constexpr Real kSurfaceFilter = 0.03;
 
 }  // namespace
 

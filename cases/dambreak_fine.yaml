@@ -3,7 +3,7 @@
 # resolution (dx = a/40, 3200 fluid particles): the `dambreak_fine` case of `make validate`
 # (tools/validate.py), whose surge front is compared with Koshizuka & Oka up to T* = 3 (t = 0.26 s).
 name: dambreak_fine
-domain: {min: [-0.03, -0.03], max: [0.614, 0.45]}
+domain: {min: [-0.03, -0.03], max: [0.614, 0.75]}
 physics: {gravity: [0, -9.81], density: 1000, viscosity: 1.0e-6}
 numerics:
   dx: 0.00365
@@ -13,6 +13,6 @@ numerics:
 fluid:
   - box: {min: [0, 0], max: [0.146, 0.292]}
 walls:
-  - tank: {min: [0, 0], max: [0.584, 0.42], sides: [left, right, bottom]}
+  - tank: {min: [0, 0], max: [0.584, 0.72], sides: [left, right, bottom]}
 output: {directory: output/dambreak_fine, interval: 0.01}
 time: {end: 0.3}

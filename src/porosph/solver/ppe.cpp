@@ -170,19 +170,7 @@ void assemble_ppe_system(const PpeAssembly& in, PpeSystem& sys) {
       cols[e] = static_cast<int>(row);
       vals[e] = diag;
       ++e;
-      // Columns ascending. Insertion sort: the neighbours come nearly in column order already
-      // (the store is sorted by cell), where std::sort of pairs was 5 % of a step.
-      for (int a = 1; a < e; ++a) {
-        const int col = cols[a];
-        const double val = vals[a];
-        int b = a;
-        for (; b > 0 && cols[b - 1] > col; --b) {
-          cols[b] = cols[b - 1];
-          vals[b] = vals[b - 1];
-        }
-        cols[b] = col;
-        vals[b] = val;
-      }
+      sort_row_by_column(cols, vals, e);
       Real b = in.source[i];
       if (in.divergence) {
         const Real div_u = div / ps.rho[i];

@@ -77,6 +77,22 @@ struct PpeAssembly {
   const FusedDivergence* divergence = nullptr;
 };
 
+/// Sorts the first e entries of a CSR row by column (insertion sort: the neighbours of a
+/// cell-sorted store come nearly in column order, where std::sort of pairs was 5 % of a step).
+inline void sort_row_by_column(int* cols, double* vals, int e) {
+  for (int a = 1; a < e; ++a) {
+    const int col = cols[a];
+    const double val = vals[a];
+    int b = a;
+    for (; b > 0 && cols[b - 1] > col; --b) {
+      cols[b] = cols[b - 1];
+      vals[b] = vals[b - 1];
+    }
+    cols[b] = col;
+    vals[b] = val;
+  }
+}
+
 /// Builds the system A p = rhs (A = -L) for the unknowns described above.
 void assemble_ppe_system(const PpeAssembly& in, PpeSystem& sys);
 

@@ -168,18 +168,7 @@ void PressureProjection::assemble(const ParticleStore& ps, const ProjectionInput
       cols[e] = static_cast<int>(row);
       vals[e] = diag;
       ++e;
-      // Columns ascending; the neighbours come nearly in column order (cell-sorted store).
-      for (int a = 1; a < e; ++a) {
-        const int col = cols[a];
-        const double val = vals[a];
-        int c = a;
-        for (; c > 0 && cols[c - 1] > col; --c) {
-          cols[c] = cols[c - 1];
-          vals[c] = vals[c - 1];
-        }
-        cols[c] = col;
-        vals[c] = val;
-      }
+      sort_row_by_column(cols, vals, e);
       // A compression beyond kCompressionBand relaxes back: the density-invariant source of
       // Shao & Lo (2003) at the fraction kCompressionRelaxation, on the excess only (a safety
       // net against particles driven into one another at an impact; a deficit of rho* is the

@@ -552,17 +552,24 @@ StepStats ProjectionSolver::step(ParticleStore& ps, Real dt_cap, Real time) {
                                              : step_legacy(ps, dt_cap, time);
 }
 
-StepStats ProjectionSolver::step_production(ParticleStore& ps, Real dt_cap, Real time) {
-  StepStats st;
+Real ProjectionSolver::begin_step(ParticleStore& ps, Real dt_cap) {
+  // The list (built with a skin) serves until a particle has moved half the skin; the store is
+  // re-sorted by cell at each rebuild.
   if (rebuild_due_ || neighbors_stale(ps)) rebuild_neighbors(ps);
   rebuild_due_ = false;
   const Real dt_stable = next_dt(ps);
   if (!(dt_stable >= p_.dt_min))
     throw InstabilityError(dt_limit_message(ps, p_, max_accel_, dt_stable));
   const Real dt = step_towards(dt_stable, dt_cap);
-  st.dt = dt;
-  update_porosity(ps);
+  update_porosity(ps);  // n(r_n) for the drag of the predictor
   predictor(ps, dt);
+  return dt;
+}
+
+StepStats ProjectionSolver::step_production(ParticleStore& ps, Real dt_cap, Real time) {
+  StepStats st;
+  const Real dt = begin_step(ps, dt_cap);
+  st.dt = dt;
   density_and_surface(ps, st);
   {
     ScopedPhase timer(timers_, Phase::ppe_solve);
@@ -591,17 +598,8 @@ StepStats ProjectionSolver::step_production(ParticleStore& ps, Real dt_cap, Real
 
 StepStats ProjectionSolver::step_legacy(ParticleStore& ps, Real dt_cap, Real time) {
   StepStats st;
-  // The list (built with a skin) serves until a particle has moved half the skin; the store is
-  // re-sorted by cell at each rebuild.
-  if (rebuild_due_ || neighbors_stale(ps)) rebuild_neighbors(ps);
-  rebuild_due_ = false;
-  const Real dt_stable = next_dt(ps);
-  if (!(dt_stable >= p_.dt_min))
-    throw InstabilityError(dt_limit_message(ps, p_, max_accel_, dt_stable));
-  const Real dt = step_towards(dt_stable, dt_cap);
+  const Real dt = begin_step(ps, dt_cap);
   st.dt = dt;
-  update_porosity(ps);  // n(r_n) for the drag of the predictor
-  predictor(ps, dt);
   predict_positions(ps, dt);
   density_and_surface(ps, st);
   if (p_.ppe_operator == PpeOperatorKind::consistent) {

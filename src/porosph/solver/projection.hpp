@@ -99,6 +99,9 @@ class ProjectionSolver {
   void predictor(ParticleStore& ps, Real dt);
   /// r* = r_n + dt u* (the legacy schemes evaluate the projection at r*).
   void predict_positions(ParticleStore& ps, Real dt);
+  /// The stages every scheme starts with: neighbours, dt, porosity at r_n, predictor; returns
+  /// dt. Throws InstabilityError when dt falls below dt_min.
+  Real begin_step(ParticleStore& ps, Real dt_cap);
   /// The production step (docs/decisions/0010): the stages at r_n.
   StepStats step_production(ParticleStore& ps, Real dt_cap, Real time);
   /// The legacy step (numerics.scheme legacy / wu2020): the projection at r*.

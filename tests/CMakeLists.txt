@@ -31,6 +31,14 @@ function(porosph_test name)
                        ${T_LEAKS} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# The environment of a ctest that runs the porosph binary, which starts MPI for hypre whenever a
+# case takes the production scheme's default solver (amg_pcg): LeakSanitizer off under
+# POROSPH_SANITIZE, as for NO_LEAK_CHECK above.
+set(POROSPH_BINARY_TEST_ENV OMP_NUM_THREADS=1)
+if(POROSPH_SANITIZE)
+  list(APPEND POROSPH_BINARY_TEST_ENV ASAN_OPTIONS=detect_leaks=0)
+endif()
+
 add_subdirectory(unit)
 add_subdirectory(validation)
 add_test(NAME post_tools COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/python/test_post_tools.py)
@@ -71,5 +79,6 @@ add_test(NAME hostile_input
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/python/test_hostile_input.py
                  $<TARGET_FILE:porosph> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/hostile_input
                  $<$<BOOL:${POROSPH_SANITIZE}>:--sanitized>)
-set_tests_properties(fuzz_corpus_replay hostile_input PROPERTIES LABELS unit
-                     ENVIRONMENT OMP_NUM_THREADS=1)
+set_tests_properties(fuzz_corpus_replay PROPERTIES LABELS unit ENVIRONMENT OMP_NUM_THREADS=1)
+set_tests_properties(hostile_input PROPERTIES LABELS unit
+                     ENVIRONMENT "${POROSPH_BINARY_TEST_ENV}")

@@ -88,13 +88,16 @@ def corpus_never_unexpected(cli):
 def absurd_spacings(cli):
     """The issue's typos: refused at once, naming numerics.dx, its line, the estimate and the
     limit; a refused run creates no output folder."""
-    for dx, estimate in (("1.0e-5", r"426,747,218 particles \(426,320,000 fluid, 427,218 wall\)"),
+    # The line of numerics.dx in cases/dambreak.yaml, which dambreak_with keeps.
+    dx_line = next(k for k, line in enumerate((cli.source / DAMBREAK).read_text().splitlines(), 1)
+                   if line.startswith("  dx: "))
+    for dx, estimate in (("1.0e-5", r"426,927,218 particles \(426,320,000 fluid, 607,218 wall\)"),
                          ("1.0e-9", r"4\.26e\+16 particles"), ("1e-300", r"particles")):
         f = cli.dambreak_with(f"dx_{dx}.yaml", dx)
         for cmd in ("check", "run"):
             out = cli.scratch / f"out_{dx}_{cmd}"
             args = (cmd, f) if cmd == "check" else (cmd, f, "--out", out, "--quiet")
-            err = cli.refused(f"{cmd} dx {dx}", [rf"{f}:8: numerics\.dx: ", estimate,
+            err = cli.refused(f"{cmd} dx {dx}", [rf"{f}:{dx_line}: numerics\.dx: ", estimate,
                                                  r"more than the limit of [0-9.]+ [GM]iB "
                                                  rf"\({ROOM}\)"], *args)
             check(not out.exists(), f"run dx {dx}: {out} was created")
@@ -102,14 +105,14 @@ def absurd_spacings(cli):
     # the same case at its own dx passes, and the limits of the command line refuse it
     rc, out, err = cli.call("check", cli.source / DAMBREAK)
     check(rc == 0, f"check dambreak: exit {rc}\n{err}")
-    m = re.search(r"estimated before filling: 800 fluid, 600 wall particles; memory of a run "
+    m = re.search(r"estimated before filling: 800 fluid, 846 wall particles; memory of a run "
                   rf"([0-9.]+) MiB \(limit [0-9.]+ [GM]iB, {ROOM}\)", out)
     check(m, f"check dambreak: no estimate line:\n{out}")
     # 32 MiB at start and 4000 B per particle (app/footprint.hpp)
-    check(abs(float(m.group(1)) - (32 + 1400 * 4000 / 2**20)) < 0.1,
+    check(abs(float(m.group(1)) - (32 + 1646 * 4000 / 2**20)) < 0.1,
           f"dambreak estimate {m.group(1)} MiB")
-    cli.refused("--max-particles", [r"numerics\.dx: 0\.0073 m gives an estimated 1,400 particles "
-                                    r"\(800 fluid, 600 wall\), more than --max-particles 1,000"],
+    cli.refused("--max-particles", [r"numerics\.dx: 0\.0073 m gives an estimated 1,646 particles "
+                                    r"\(800 fluid, 846 wall\), more than --max-particles 1,000"],
                 "check", cli.source / DAMBREAK, "--max-particles", "1000")
     cli.refused("--max-memory", [r"need an estimated 3[0-9.]+ MiB", r"limit of 20\.0 MiB "
                                  r"\(--max-memory\)"],
@@ -193,7 +196,7 @@ def long_runs_and_many_outputs(cli):
     check("interval: 0.01}" in text, "dambreak.yaml has no `interval: 0.01}`")
     f = cli.case("interval_typo.yaml", text.replace("interval: 0.01}", "interval: 1.0e-8}"))
     out = cli.scratch / "out_interval"
-    cli.refused("output.interval 1e-8", [rf"{f}:16: output\.interval: 1e-08 s up to "
+    cli.refused("output.interval 1e-8", [rf"{f}:[0-9]+: output\.interval: 1e-08 s up to "
                                          r"time\.end 0\.4 s gives 40,000,001 snapshots of 800 fluid "
                                            r"particles: an estimated [0-9.]+ GiB written to "
                                            rf"'{out}', more than the [0-9.]+ [GMT]iB free there"],

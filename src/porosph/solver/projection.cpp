@@ -574,11 +574,9 @@ StepStats ProjectionSolver::step_production(ParticleStore& ps, Real dt_cap, Real
   {
     ScopedPhase timer(timers_, Phase::ppe_solve);
     const PairContext ctx = pair_context(ps);
-    VecD g_split = p_.gravity;
-    for (int k = 0; k < 2; ++k)
-      if (p_.periodicity.periodic[static_cast<std::size_t>(k)]) g_split[k] = 0.0;
-    const ProjectionResult res =
-        projection_.project(ps, ProjectionInput{ctx, kernel_, dt, p_.rho0, p_.dx, g_split, drag_scale_});
+    const ProjectionResult res = projection_.project(
+        ps, ProjectionInput{ctx, kernel_, dt, p_.rho0, p_.dx, p_.nonperiodic_gravity(),
+                            drag_scale_});
     st.ppe_iterations = res.solve.iterations;
     st.ppe_residual = res.solve.residual;
     st.ppe_singular = res.singular;

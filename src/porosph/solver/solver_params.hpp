@@ -63,8 +63,12 @@ struct SolverParams {
   /// The gravity that the hydrostatic split takes out of the predictor (zero without it): the
   /// components along the non-periodic axes (a periodic axis cannot carry a linear pressure).
   [[nodiscard]] VecD split_gravity() const {
+    return hydrostatic_split ? nonperiodic_gravity() : VecD{};
+  }
+  /// The components of gravity along the non-periodic axes (those that a pressure field can
+  /// balance: a periodic axis cannot carry a linear pressure).
+  [[nodiscard]] VecD nonperiodic_gravity() const {
     VecD g{};
-    if (!hydrostatic_split) return g;
     for (int k = 0; k < 2; ++k)
       if (!periodicity.periodic[static_cast<std::size_t>(k)]) g[k] = gravity[k];
     return g;

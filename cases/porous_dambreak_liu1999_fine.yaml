@@ -13,12 +13,9 @@
 # and docs/decisions/0009-liu-dam-break-closure.md.
 #
 # FINE: dx = 2.5 mm, 18,047 fluid particles (the coarse case, cases/porous_dambreak_liu1999.yaml,
-# has dx = 5 mm). Numerics: the paper's symmetric gradient with particle shifting (the
-# renormalised gradient stops at 0.042 s, no shifting at 0.046 s; docs/porous.md §10). The zone
-# reaches into the bed so that the bed is no porous/clear interface.
-# The PPE source mixes 10 % of the density-invariant term into the velocity divergence: with the
-# divergence alone the fine run's reservoir drifts denser (-7.5 % summation volume by 2 s), with
-# the mix it stays within 0.5 % (docs/validation.md).
+# has dx = 5 mm), about 7 minutes on one core. Numerics: the production scheme (no scheme keys;
+# docs/decisions/0010-production-scheme.md), dt_max 1e-3 s. The zone reaches into the bed so
+# that the bed is no porous/clear interface.
 name: porous_dambreak_liu1999_fine
 domain: {min: [-0.03, -0.03], max: [0.92, 0.62]}
 physics: {gravity: [0, -9.81], density: 1000, viscosity: 1.0e-6}
@@ -27,7 +24,6 @@ numerics:
   cfl: 0.2
   dt_max: 1.0e-3
   shifting: {enabled: true}
-  ppe: {source: mixed, mixed_weight: 0.1}
 fluid:
   - box: {min: [0, 0], max: [0.29, 0.35]}
   - box: {min: [0.29, 0], max: [0.89, 0.025]}

@@ -130,6 +130,10 @@ def post_porous_dambreak(case, run_dir, case_dir):
                               f"{_pct(c.rms_outside_dam / porous_dambreak.RESERVOIR_DEPTH)})",
                               f"< {_pct(target)}" if judged else f"(< {_pct(target)}, not judged)",
                               (rel < target) if judged else None))
+        metrics.append(Metric(f"surface at the left wall - measured, t = {c.t:.2f} s",
+                              f"{100 * c.wall_error:+.2f} cm",
+                              "within 1 cm" if judged else "(within 1 cm, not judged)",
+                              (abs(c.wall_error) < 0.01) if judged else None))
     for t in result.missing:
         metrics.append(Metric(f"RMS eta error / h0 at t = {t:.2f} s", "not covered by the run",
                               f"< {_pct(target)}", False if judged else None))

@@ -1,15 +1,13 @@
 // The Liu et al. (1999) / Lin (1998) crushed-rock dam break, as shipped
-// (cases/porous_dambreak_liu1999.yaml, dx = 5 mm), against the measured free surfaces of
-// shared/validation/porous_dambreak_liu1999 at t = 0.35 and 0.75 s: the RMS of eta_sim - eta_exp
-// over the measured points under 10 % of the reservoir depth (issue 3 item 5; `make validate`
-// covers all five times, and the fine case). eta as in tools/porosph_post/porous_dambreak.py: at
-// each measured x the highest fluid particle within dx in x, plus half its vertical spacing
-// dx / sqrt(n) / 2; particles with no fluid neighbour within 2 dx are ignored; 0 where no
-// particle is within dx. The summation volume stays within 0.2 % of its value after the first
-// step (the first row of timeseries.csv). The shipped numerics mix 10 % of the density-invariant
-// term into the PPE source (-0.04 % and -0.01 % here); with the velocity divergence alone the
-// same run drifts by -0.33 % at 0.35 s and -0.41 % at 0.75 s, and the fine case by -7.5 % at
-// 2 s (measured 2026-12-13, docs/validation.md).
+// (cases/porous_dambreak_liu1999.yaml, dx = 5 mm, the production scheme), against the measured
+// free surfaces of shared/validation/porous_dambreak_liu1999 at t = 0.35 and 0.75 s: the RMS of
+// eta_sim - eta_exp over the measured points under 10 % of the reservoir depth, and the surface
+// at the left wall (the measured point x = 0) within 1 cm of the measured (issue 28 item 5;
+// `make validate` covers all five times, and the fine case). eta as in
+// tools/porosph_post/porous_dambreak.py: at each measured x the highest fluid particle within dx
+// in x, plus half its vertical spacing dx / sqrt(n) / 2; particles with no fluid neighbour within
+// 2 dx are ignored; 0 where no particle is within dx. The summation volume stays within 0.2 % of
+// its value after the first step (the first row of timeseries.csv).
 
 #include <gtest/gtest.h>
 
@@ -82,9 +80,16 @@ TEST_F(PorousDamBreak, FreeSurfaceAgainstLiu1999) {
       sum += e * e;
     }
     const Real rms = std::sqrt(sum / static_cast<Real>(ref.size()));
+    // The measured point nearest the left wall (x = 0 in every table).
+    const auto wall = std::min_element(ref.begin(), ref.end(),
+                                       [](const auto& a, const auto& b) { return a[1] < b[1]; });
+    const Real wall_error = surface_at(tops, (*wall)[1], dx) - (*wall)[2];
+
     fmt::print("Liu 1999 dam break, t = {} s: RMS {:.4f} m = {:.1f} % of h0 over {} points\n", t,
                rms, 100 * rms / kReservoirDepth, ref.size());
     EXPECT_LT(rms, 0.10 * kReservoirDepth) << "t = " << t;
+    fmt::print("  at the left wall (x = {} m): {:+.4f} m\n", (*wall)[1], wall_error);
+    EXPECT_LT(std::abs(wall_error), 0.01) << "t = " << t;
     const Real drift = sim.totals().volume / volume0 - 1;
     fmt::print("  summation volume {:+.3f} % of its start\n", 100 * drift);
     EXPECT_LT(std::abs(drift), 0.002) << "t = " << t;

@@ -46,6 +46,12 @@ class TimeComparison:
         return float(np.sqrt(np.mean((self.eta_sim - self.eta_exp) ** 2)))
 
     @property
+    def wall_error(self):
+        """eta_sim - eta_exp at the measured point nearest the left wall (x = 0)."""
+        k = int(np.argmin(self.x))
+        return float(self.eta_sim[k] - self.eta_exp[k])
+
+    @property
     def rms_outside_dam(self):
         out = (self.x < DAM[0]) | (self.x > DAM[1])
         if not np.any(out):
@@ -116,10 +122,12 @@ def analyse(outdir, dx=None, reference_dir=DEFAULT_REFERENCE_DIR, times=TIMES):
 
 
 def format_table(result):
-    lines = ["  t [s]  snapshot [s]  points  RMS [m]   RMS / h0   RMS outside dam / h0"]
+    lines = ["  t [s]  snapshot [s]  points  RMS [m]   RMS / h0   RMS outside dam / h0"
+             "   at the left wall [m]"]
     for c in result.comparisons:
         lines.append(f"  {c.t:5.2f}  {c.t_snapshot:12.3f}  {len(c.x):6d}  {c.rms:7.4f}  "
-                     f"{c.rms / RESERVOIR_DEPTH:8.1%}   {c.rms_outside_dam / RESERVOIR_DEPTH:8.1%}")
+                     f"{c.rms / RESERVOIR_DEPTH:8.1%}   {c.rms_outside_dam / RESERVOIR_DEPTH:8.1%}"
+                     f"               {c.wall_error:+.4f}")
     for t in result.missing:
         lines.append(f"  {t:5.2f}  (beyond the run)")
     return "\n".join(lines)
@@ -127,10 +135,12 @@ def format_table(result):
 
 def write_error_csv(result, path):
     with open(path, "w") as f:
-        f.write("t_s,t_snapshot_s,points,rms_m,rms_over_h0,rms_outside_dam_over_h0\n")
+        f.write("t_s,t_snapshot_s,points,rms_m,rms_over_h0,rms_outside_dam_over_h0,"
+                "left_wall_error_m\n")
         for c in result.comparisons:
             f.write(f"{c.t:.2f},{c.t_snapshot:.4f},{len(c.x)},{c.rms:.6f},"
-                    f"{c.rms / RESERVOIR_DEPTH:.6f},{c.rms_outside_dam / RESERVOIR_DEPTH:.6f}\n")
+                    f"{c.rms / RESERVOIR_DEPTH:.6f},{c.rms_outside_dam / RESERVOIR_DEPTH:.6f},"
+                    f"{c.wall_error:.6f}\n")
 
 
 def plot(result, path, title=None):

@@ -480,7 +480,22 @@ std::unique_ptr<AmgHierarchy::Impl> set_up(const RowMatrix& A,
   h->u_data = hypre_VectorData(hypre_ParVectorLocalVector(h->pu));
   check(HYPRE_BoomerAMGCreate(&h->amg.s), "BoomerAMGCreate");
   configure_amg(h->amg.s, false, policy.light_cycle);
-  check(HYPRE_BoomerAMGSetup(h->amg.s, h->pA, h->pf, h->pu), "BoomerAMGSetup");
+  const HYPRE_Int err = HYPRE_BoomerAMGSetup(h->amg.s, h->pA, h->pf, h->pu);
+  if (err != 0) {
+    // BoomerAMG's set-up of the filtered matrix can report an error on a matrix with no zero
+    // diagonal and no non-finite entry (once in 2,660 steps of the fine Liu dam break): the
+    // hierarchy of the matrix itself is tried then. The solve checks its true residual either
+    // way, so only the speed of that step changes.
+    char what[256] = {};
+    HYPRE_DescribeError(err, what);
+    HYPRE_ClearAllErrors();
+    if (policy.filter > 0) {
+      AmgPolicy unfiltered = policy;
+      unfiltered.filter = 0;
+      return set_up(A, row_ids, unfiltered);
+    }
+    throw std::runtime_error(std::string("hypre AMG: BoomerAMGSetup failed (") + what + ")");
+  }
   if (own_cycle) take_threaded_cycle(*h);
   const std::int64_t max_id =
       row_ids.empty() ? -1 : *std::max_element(row_ids.begin(), row_ids.end());

@@ -32,10 +32,21 @@ inline Real normal_acceleration(const ProjectionInput& in, const VecD& rest_i, R
 /// one step's projection removes (PressureProjection::assemble, docs/decisions/0010). The
 /// compression band is wider than the expansion band: the interface packing leaves clear water
 /// up to 0.55 % compressed three supports from a zone (the verification flume's block), which
-/// must stay at rest. The bed row of a still tank stands at +0.24 % on its lattice.
+/// must stay at rest. The bed row of a still tank stands at +0.24 % on its lattice. Within two
+/// supports of a porous zone only compression beyond kZoneCompressionBand of n_ref rho0 relaxes:
+/// the interface packing leaves up to 7 % there (the n = 0.125 still block), and the rows
+/// below a block's top face of that block drift to +28 % in 20 s of still water; the water
+/// driven into the face of the Liu et al. (1999) dam reached +52 % (and stopped the run) without
+/// the relaxation.
 constexpr Real kCompressionBand = 0.01;
 constexpr Real kExpansionBand = 0.005;
+constexpr Real kZoneCompressionBand = 0.15;
 constexpr Real kDensityRelaxation = 0.1;
+/// Within two supports of a zone the excess beyond kZoneCompressionBand relaxes faster: at the
+/// clear-water fraction the face of the Liu dam with the paper's closure (three times the
+/// resistance) still reached 1.5 n rho0 at 0.063 s; at 0.3 it stays within the sane band, and
+/// the free surface moves by under 0.4 % of h0 against 0.1 (cases/porous_dambreak_liu1999*).
+constexpr Real kZoneDensityRelaxation = 0.3;
 /// The fraction of its deviation from its neighbours' mean velocity that a free-surface
 /// particle loses a step (PressureProjection::correct).
 constexpr Real kSurfaceFilter = 0.03;
@@ -198,18 +209,29 @@ void PressureProjection::assemble(const ParticleStore& ps, const ProjectionInput
       // particles driven into one another at an impact. Compression beyond kCompressionBand
       // anywhere; expansion beyond kExpansionBand only where no free-surface particle is a
       // neighbour (below the surface rho* falls short by the kernel's truncation, no error of
-      // the water). Clear water away from zones only: a zone's lattice (spacing dx / sqrt(n),
-      // h scaled) and its band have summation densities of their own, and the interface
-      // packing leaves them a few per cent off, seen up to a support farther.
-      const Real eps = ps.rho[i] / in.rho0 - 1.0;
+      // the water). Within two supports of a zone (near_porous) the reference is n_ref rho0 and
+      // only compression beyond kZoneCompressionBand counts: a zone's lattice (spacing
+      // dx / sqrt(n)) and its band have summation densities of their own, which the interface
+      // packing leaves a few per cent off, seen up to a support farther. With h scaling
+      // (ctx.scale) not at all there: a particle's kernel there changes with its porosity, so
+      // rho* does not follow its neighbours' spacing alone: with the relaxation, the rows below
+      // the top face of the n = 0.125 still block (StillBlock test) reached rho* = 1.5 n rho0
+      // at 12 s; without it they stay below 1.29 over 20 s. The source is n_i rho0 err / dt^2:
+      // D(n v) = n div v in a zone.
       Real err = 0;
-      if (eps > kCompressionBand) {
-        err = eps - kCompressionBand;
-      } else if (eps < -kExpansionBand && !touches_surface[row]) {
-        err = eps + kExpansionBand;
+      if (!near_porous) {
+        const Real eps = ps.rho[i] / in.rho0 - 1.0;
+        if (eps > kCompressionBand) {
+          err = eps - kCompressionBand;
+        } else if (eps < -kExpansionBand && !touches_surface[row]) {
+          err = eps + kExpansionBand;
+        }
+      } else if (in.ctx.scale == nullptr) {
+        const Real eps = ps.rho[i] / (ps.n_ref[i] * in.rho0) - 1.0;
+        if (eps > kZoneCompressionBand)
+          err = (kZoneDensityRelaxation / kDensityRelaxation) * (eps - kZoneCompressionBand);
       }
-      if (!near_porous && err != 0.0)
-        b -= kDensityRelaxation * in.rho0 * err / (in.dt * in.dt);
+      if (err != 0.0) b -= kDensityRelaxation * ps.n[i] * in.rho0 * err / (in.dt * in.dt);
       // -V_i L_k p = -V_i b.
       rhs_[static_cast<Eigen::Index>(row)] = -V_i * b - known;
       volume_[static_cast<Eigen::Index>(row)] = V_i;

@@ -10,19 +10,20 @@
 //            (n = 0.5, d50 = 0.05 m, wu2020 closure); with --porosph_closed also a closed
 //            variant with a top wall (channel_closed, 15k only).
 // Sizes: about 15k, 60k and 240k fluid particles; 1M with --porosph_1m (long on 2 cores).
-// Operators: numerics.ppe.operator consistent (the default) and shao_lo; PPE solvers
-// numerics.ppe.solver cg_jacobi (Eigen) and amg_pcg (hypre BoomerAMG + PCG). Benchmark names
-// are problem/operator/solver/N:n/threads:t; select with --benchmark_filter.
+// Schemes: numerics.scheme production (the default) and wu2020 (the paper's: Shao & Lo
+// Laplacian, density-invariant source); PPE solvers numerics.ppe.solver amg_pcg (hypre
+// BoomerAMG + PCG, the default) and cg_jacobi. Benchmark names are
+// problem/scheme/solver/N:n/threads:t; select with --benchmark_filter.
 //
 // Each benchmark builds the case (untimed), takes `warmup` steps (untimed: the first steps from
 // the lattice at rest start the PPE from p = 0), then times `steps` steps, one per Google
 // Benchmark iteration with manual time. Both counts shrink with N so that the default set ends
-// in about 20 minutes on 2 cores (the consistent operator at 240k takes minutes per step). Counters (per step, averaged over the timed steps):
+// in about 20 minutes on 2 cores. Counters (per step, averaged over the timed steps):
 //   ns_pp_step            whole step, ns per particle (fluid + wall) per step
 //   ns_pp_<phase>         the solver's PhaseTimers: neighbors (cell sort + list rebuild),
 //                         predictor, density (density summation + free surface), ppe_assembly,
-//                         ppe_solve (consistent: right-hand side, solve and velocity update),
-//                         corrector (shao_lo only)
+//                         ppe_solve (production: assembly, solve and velocity update),
+//                         corrector (wu2020 only)
 //   ns_pp_rebuild         one neighbour-list build on its own (the second of two after the
 //                         timed steps), ns per
 //                         particle: the list serves until a particle has moved half the skin,
@@ -37,8 +38,8 @@
 //                         on a shared machine wall time is inflated, this much less so (but it
 //                         counts OpenMP threads spinning at barriers)
 //
-// And one end-to-end run (issue 5 item 3): dambreak_4x3_fast/end_to_end/threads:t runs the
-// shipped cases/dambreak_4x3_fast.yaml (a 1 m x 2 m column in a 4 m x 3 m tank, dx = 0.01 m,
+// And one end-to-end run (issue 5 item 3): dambreak_4x3/end_to_end/threads:t runs the
+// shipped cases/dambreak_4x3.yaml (a 1 m x 2 m column in a 4 m x 3 m tank, dx = 0.01 m,
 // 0.5 s) through the runner, output included, into a temporary folder. Counters as above, the
 // phases from the run's summary.json; steps_s is the run's wall time, steps its step count.
 
@@ -84,7 +85,7 @@ const char* problem_name(Problem p) {
 
 struct Config {
   Problem problem;
-  std::string op;  // numerics.ppe.operator
+  std::string scheme;  // numerics.scheme
   std::string solver;  // numerics.ppe.solver
   long n;          // target number of fluid particles
   int threads;
@@ -100,7 +101,7 @@ std::string case_yaml(const Config& c) {
   const double t = 3 * kDx;         // wall thickness (numerics.wall_layers = 3)
   const double m = t + 2 * kDx;     // margin of the domain around the walls
   const std::string numerics =
-      fmt::format("numerics: {{dx: {}, ppe: {{operator: {}, solver: {}}}}}\n", kDx, c.op, c.solver);
+      fmt::format("numerics: {{dx: {}, scheme: {}, ppe: {{solver: {}}}}}\n", kDx, c.scheme, c.solver);
   if (c.problem == Problem::tank) {
     const double Ht = 1.25 * H;
     return fmt::format(
@@ -218,7 +219,7 @@ void run_case(benchmark::State& state, Config c) {
 }
 
 void add(const Config& c) {
-  const std::string name = fmt::format("{}/{}/{}/N:{}/threads:{}", problem_name(c.problem), c.op,
+  const std::string name = fmt::format("{}/{}/{}/N:{}/threads:{}", problem_name(c.problem), c.scheme,
                                        c.solver, c.n, c.threads);
   benchmark::RegisterBenchmark(name.c_str(), run_case, c)
       ->UseManualTime()
@@ -240,9 +241,9 @@ double json_number(const std::filesystem::path& file, const std::string& key) {
 
 void run_dambreak_4x3(benchmark::State& state, int threads) {
   const CaseSpec spec = load_case(std::filesystem::path(POROSPH_SOURCE_DIR) / "cases" /
-                                  "dambreak_4x3_fast.yaml");
+                                  "dambreak_4x3.yaml");
   RunOptions opt;
-  opt.out_dir = std::filesystem::temp_directory_path() / "porosph_bench_dambreak_4x3_fast";
+  opt.out_dir = std::filesystem::temp_directory_path() / "porosph_bench_dambreak_4x3";
   opt.overwrite = true;
   opt.quiet = true;
   opt.threads = threads;
@@ -278,7 +279,7 @@ void run_dambreak_4x3(benchmark::State& state, int threads) {
   state.counters["steps_s"] = res.wall_seconds;
   state.counters["steps"] = static_cast<double>(res.steps);
   state.counters["cpu_pp_step"] = cpu * per;
-  state.SetLabel("cases/dambreak_4x3_fast.yaml, 0.5 s, output included");
+  state.SetLabel("cases/dambreak_4x3.yaml, 0.5 s, output included");
   std::error_code ec;
   std::filesystem::remove_all(res.out_dir, ec);
 }
@@ -307,34 +308,31 @@ int main(int argc, char** argv) {
 
   std::vector<long> sizes{15000, 60000, 240000};
   if (with_1m) sizes.push_back(1000000);
-  // {timed steps, warm-up steps} by size; the consistent operator costs several times more.
-  auto plan = [](long n, const std::string& op) -> std::pair<int, int> {
+  // {timed steps, warm-up steps} by size.
+  auto plan = [](long n) -> std::pair<int, int> {
     if (n <= 15000) return {5, 2};
     if (n <= 60000) return {3, 2};
-    if (n <= 240000) return {op == "consistent" ? 1 : 2, 1};
+    if (n <= 240000) return {2, 1};
     return {1, 1};
   };
-  for (const char* op : {"consistent", "shao_lo"})
-    for (const char* solver : {"cg_jacobi", "amg_pcg"})
+  for (const char* scheme : {"production", "wu2020"})
+    for (const char* solver : {"amg_pcg", "cg_jacobi"})
       for (Problem p : {Problem::tank, Problem::channel})
         for (long n : sizes) {
-          const auto [steps, warm] = plan(n, op);
-          add({p, op, solver, n, nthreads, steps, warm});
+          const auto [steps, warm] = plan(n);
+          add({p, scheme, solver, n, nthreads, steps, warm});
         }
-  if (closed) add({Problem::channel_closed, "consistent", "cg_jacobi", 15000, nthreads, 5, 2});
+  if (closed) add({Problem::channel_closed, "production", "amg_pcg", 15000, nthreads, 5, 2});
   // Thread scaling of the whole step at 240k: 1 thread against the runs above, both problems
-  // and both operators. (With cg_jacobi the porous channel's consistent system does not converge
-  // in 5000 iterations at 240k, before or after the parallel CG; docs/performance.md at 836830c.)
+  // and both schemes.
   if (nthreads > 1) {
-    for (const char* solver : {"cg_jacobi", "amg_pcg"}) {
-      add({Problem::tank, "consistent", solver, 240000, 1, 1, 1});
-      add({Problem::channel, "consistent", solver, 240000, 1, 1, 1});
-      add({Problem::tank, "shao_lo", solver, 240000, 1, 2, 1});
-      add({Problem::channel, "shao_lo", solver, 240000, 1, 2, 1});
+    for (const char* scheme : {"production", "wu2020"}) {
+      add({Problem::tank, scheme, "amg_pcg", 240000, 1, 2, 1});
+      add({Problem::channel, scheme, "amg_pcg", 240000, 1, 2, 1});
     }
   }
 
-  benchmark::RegisterBenchmark(fmt::format("dambreak_4x3_fast/end_to_end/threads:{}", nthreads).c_str(),
+  benchmark::RegisterBenchmark(fmt::format("dambreak_4x3/end_to_end/threads:{}", nthreads).c_str(),
                                run_dambreak_4x3, nthreads)
       ->UseManualTime()
       ->Iterations(1)

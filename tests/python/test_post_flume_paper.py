@@ -42,7 +42,7 @@ def case(dx):
 name: tiny_chan_dx{dx}
 domain: {{min: [0, -0.1], max: [1.0, 0.3], periodic: [true, false]}}
 physics: {{gravity: [0, -9.81], density: 1000, viscosity: 1.0e-6}}
-numerics: {{dx: {dx}, pressure_gradient: corrected}}
+numerics: {{dx: {dx}}}
 fluid:
   - box: {{min: [0, 0], max: [1.0, 0.2]}}
     initial_velocity: {{type: uniform, value: [0.1, 0]}}

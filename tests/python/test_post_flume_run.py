@@ -52,7 +52,7 @@ CASE = f"""\
 name: post_flume_run
 domain: {{min: [0, -0.08], max: [1.0, 0.3], periodic: [true, false]}}
 physics: {{gravity: [0, -9.81], density: 1000, viscosity: 1.0e-6}}
-numerics: {{dx: {DX}, pressure_gradient: corrected}}
+numerics: {{dx: {DX}}}
 fluid:
   - box: {{min: [0, 0], max: [1.0, 0.2]}}
     initial_velocity: {{type: uniform, value: [0.1, 0]}}

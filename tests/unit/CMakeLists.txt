@@ -12,7 +12,6 @@ add_test(NAME vtk_readback
                  $<TARGET_FILE:porosph> ${CMAKE_CURRENT_BINARY_DIR}/vtk_readback)
 set_tests_properties(vtk_readback PROPERTIES LABELS unit ENVIRONMENT "${POROSPH_BINARY_TEST_ENV}")
 porosph_test(test_checkpoint test_checkpoint.cpp NO_LEAK_CHECK)
-porosph_test(test_checkpoint_amg test_checkpoint_amg.cpp NO_LEAK_CHECK)
 porosph_test(test_reliability test_reliability.cpp NO_LEAK_CHECK)
 # Exit codes, messages, diagnostic files and SIGINT + resume through the command line.
 add_test(NAME cli_reliability
@@ -23,5 +22,4 @@ porosph_test(test_probes test_probes.cpp)
 porosph_test(test_turbulence test_turbulence.cpp)
 porosph_test(test_grid_output test_grid_output.cpp)
 porosph_test(test_packing test_packing.cpp NO_LEAK_CHECK)
-porosph_test(test_surface_level test_surface_level.cpp)
 porosph_test(test_porosity_reference test_porosity_reference.cpp)

@@ -36,8 +36,8 @@ numerics:
   dt_min: 1.0e-8
   free_surface_threshold: 0.85
   wall_layers: 4
-  pressure_gradient: difference
-  ppe: {source: mixed, mixed_weight: 0.3, solver: bicgstab_jacobi, tolerance: 1.0e-7, max_iterations: 500}
+  scheme: wu2020
+  ppe: {solver: cg_jacobi, tolerance: 1.0e-7, max_iterations: 500}
   shifting: {enabled: true, coefficient: 1.5}
 fluid:
   - box: {min: [0, 0], max: [0.146, 0.292]}
@@ -79,13 +79,12 @@ probes:
 
 // A periodic flume with a damping zone (flow.*, which needs a periodic x axis), and the
 // smallest such case (its zone's keys other than the required ones take their defaults). The
-// flume takes the split on the local level, whose surface layer is a key of that variant only,
-// and the drive's proportional term on the channel and the kernel reference porosity (the
-// resolved case names each only when not the default).
+// flume takes the drive's proportional term on the channel and the kernel reference porosity
+// (the resolved case names each only when not the default).
 const char* const kFlumeCase = R"(numerics:
   dx: 0.01
   porosity_reference: kernel
-  ppe: {hydrostatic_split: true, split_level: local, split_layer: 4}
+  ppe: {tolerance: 1.0e-6}
 domain: {min: [0, -0.03], max: [2, 0.5], periodic: [true, false]}
 fluid: [{box: {min: [0, 0], max: [2, 0.2]}}]
 flow:
@@ -119,10 +118,8 @@ TEST(CaseLoader, FullCaseParsesToTheGivenValues) {
   EXPECT_DOUBLE_EQ(s.numerics.h_over_dx, 1.5);
   EXPECT_EQ(s.numerics.kernel, KernelKind::wendland_c2);
   EXPECT_EQ(s.numerics.wall_layers, 4);
-  EXPECT_EQ(s.numerics.pressure_gradient, PressureGradientKind::difference);
-  EXPECT_EQ(s.numerics.ppe.source, PpeSourceKind::mixed);
-  EXPECT_DOUBLE_EQ(s.numerics.ppe.mixed_weight, 0.3);
-  EXPECT_EQ(s.numerics.ppe.solver, PpeSolverKind::bicgstab_jacobi);
+  EXPECT_EQ(s.numerics.scheme, SchemeKind::wu2020);
+  EXPECT_EQ(s.numerics.ppe.solver, PpeSolverKind::cg_jacobi);
   EXPECT_DOUBLE_EQ(s.numerics.ppe.tolerance, 1.0e-7);
   EXPECT_EQ(s.numerics.ppe.max_iterations, 500);
   EXPECT_TRUE(s.numerics.shifting.enabled);
@@ -179,12 +176,8 @@ TEST(CaseLoader, DefaultsWhenKeysAreAbsent) {
   EXPECT_DOUBLE_EQ(s.numerics.dt_min, 1.0e-9);
   EXPECT_EQ(s.numerics.wall_layers, 3);
   EXPECT_EQ(s.numerics.scheme, SchemeKind::production);
-  EXPECT_EQ(s.numerics.ppe.op, PpeOperatorKind::consistent);
-  EXPECT_EQ(s.numerics.ppe.source, PpeSourceKind::divergence);
   EXPECT_EQ(s.numerics.ppe.solver, PpeSolverKind::amg_pcg);
   EXPECT_DOUBLE_EQ(s.numerics.ppe.tolerance, 1.0e-5);
-  EXPECT_FALSE(s.numerics.ppe.hydrostatic_split);
-  EXPECT_EQ(s.numerics.ppe.split_level, SplitLevelKind::initial);
   EXPECT_EQ(s.numerics.ppe.max_iterations, 5000);
   EXPECT_TRUE(s.numerics.shifting.enabled);  // part of the production scheme
   EXPECT_EQ(s.output.directory, "output");
@@ -269,11 +262,8 @@ void expect_same_numerics(const NumericsSpec& a, const NumericsSpec& b) {
   EXPECT_DOUBLE_EQ(a.dt_min, b.dt_min);
   EXPECT_DOUBLE_EQ(a.free_surface_threshold, b.free_surface_threshold);
   EXPECT_EQ(a.wall_layers, b.wall_layers);
-  EXPECT_EQ(a.pressure_gradient, b.pressure_gradient);
-  EXPECT_EQ(a.ppe.source, b.ppe.source);
-  EXPECT_DOUBLE_EQ(a.ppe.mixed_weight, b.ppe.mixed_weight);
+  EXPECT_EQ(a.scheme, b.scheme);
   EXPECT_EQ(a.ppe.solver, b.ppe.solver);
-  EXPECT_EQ(a.ppe.op, b.ppe.op);
   EXPECT_DOUBLE_EQ(a.ppe.tolerance, b.ppe.tolerance);
   EXPECT_EQ(a.ppe.max_iterations, b.ppe.max_iterations);
   EXPECT_EQ(a.shifting.enabled, b.shifting.enabled);
@@ -386,28 +376,18 @@ const BadCase kBadCases[] = {
     {"empty_file", "# only a comment\n", "case.yaml", "the case file is empty", 0},
     {"top_level_list", "- numerics\n- domain\n", "case.yaml", "top level must be a map", 1},
     {"top_level_scalar", "dambreak\n", "case.yaml", "top level must be a map", 1},
-    {"hydrostatic_split_with_shao_lo",
-     "numerics: {dx: 0.01, ppe: {operator: shao_lo, hydrostatic_split: true}}\n" MIN_DOMAIN
+    {"removed_ppe_operator",
+     "numerics: {dx: 0.01, ppe: {operator: shao_lo}}\n" MIN_DOMAIN MIN_FLUID MIN_TIME,
+     "numerics.ppe.operator", "removed with the scheme variants it chose", 1},
+    {"removed_hydrostatic_split",
+     "numerics: {dx: 0.01, ppe: {hydrostatic_split: true, split_level: local}}\n" MIN_DOMAIN
          MIN_FLUID MIN_TIME,
-     "numerics.ppe.hydrostatic_split", "true needs numerics.ppe.operator: consistent", 1},
-    {"split_level_local_without_split",
-     "numerics: {dx: 0.01, ppe: {split_level: local}}\n" MIN_DOMAIN MIN_FLUID MIN_TIME,
-     "numerics.ppe.split_level", "local needs numerics.ppe.hydrostatic_split: true", 1},
-    {"split_level_unknown",
-     "numerics: {dx: 0.01, ppe: {hydrostatic_split: true, split_level: locale}}\n" MIN_DOMAIN
-         MIN_FLUID MIN_TIME,
-     "numerics.ppe.split_level", "unknown choice 'locale', allowed: initial, local", 1},
-    {"split_layer_without_local_level",
-     "numerics: {dx: 0.01, ppe: {hydrostatic_split: true, split_layer: 4}}\n" MIN_DOMAIN
-         MIN_FLUID MIN_TIME,
-     "numerics.ppe.split_layer", "needs numerics.ppe.split_level: local", 1},
-    {"split_layer_negative",
-     "numerics: {dx: 0.01, ppe: {hydrostatic_split: true, split_level: local, split_layer: -1}}\n"
-         MIN_DOMAIN MIN_FLUID MIN_TIME,
-     "numerics.ppe.split_layer", "must be >= 0, got -1", 1},
-    {"hydrostatic_split_not_bool",
-     "numerics: {dx: 0.01, ppe: {hydrostatic_split: maybe}}\n" MIN_DOMAIN MIN_FLUID MIN_TIME,
-     "numerics.ppe.hydrostatic_split", "", 1},
+     "numerics.ppe.hydrostatic_split", "numerics.scheme: wu2020", 1},
+    {"removed_pressure_gradient",
+     "numerics: {dx: 0.01, pressure_gradient: corrected}\n" MIN_DOMAIN MIN_FLUID MIN_TIME,
+     "numerics.pressure_gradient", "docs/decisions/0014-one-scheme.md", 1},
+    {"legacy_scheme", "numerics: {dx: 0.01, scheme: legacy}\n" MIN_DOMAIN MIN_FLUID MIN_TIME,
+     "numerics.scheme", "unknown choice 'legacy', allowed: production, wu2020", 1},
     {"unknown_top_key", MIN_CASE "nmae: x\n", "nmae", "unknown key; did you mean 'name'?", 5},
     {"unknown_output_key", MIN_CASE "output:\n  directory: out\n  intervl: 0.1\n", "output.intervl",
      "did you mean 'interval'?", 7},
@@ -466,9 +446,9 @@ const BadCase kBadCases[] = {
      "porous[0]", "either box or polygon", 6},
     {"unknown_choice", "numerics: {dx: 0.01, kernel: cubic}\n" MIN_DOMAIN MIN_FLUID MIN_TIME,
      "numerics.kernel", "unknown choice 'cubic', allowed: cubic_spline, wendland_c2", 1},
-    {"unknown_ppe_source",
-     "numerics:\n  dx: 0.01\n  ppe: {source: densty}\n" MIN_DOMAIN MIN_FLUID MIN_TIME,
-     "numerics.ppe.source", "allowed: density, divergence, mixed; did you mean 'density'?", 3},
+    {"unknown_ppe_solver",
+     "numerics:\n  dx: 0.01\n  ppe: {solver: amg_pgc}\n" MIN_DOMAIN MIN_FLUID MIN_TIME,
+     "numerics.ppe.solver", "allowed: amg_pcg, cg_jacobi; did you mean 'amg_pcg'?", 3},
     {"unknown_closure", MIN_CASE "porous:\n  - {box: {min: [0, 0], max: [1, 1]}, closure: darcy}\n",
      "porous[0].closure", "allowed: wu2020, direct, engelund", 6},
     {"unknown_velocity_type",
@@ -512,10 +492,6 @@ const BadCase kBadCases[] = {
     {"max_iterations_zero",
      "numerics:\n  dx: 0.01\n  ppe: {max_iterations: 0}\n" MIN_DOMAIN MIN_FLUID MIN_TIME,
      "numerics.ppe.max_iterations", "must be >= 1, got 0", 3},
-    {"mixed_weight_high",
-     "numerics:\n  dx: 0.01\n  ppe: {source: mixed, mixed_weight: 1.5}\n" MIN_DOMAIN MIN_FLUID
-         MIN_TIME,
-     "numerics.ppe.mixed_weight", "must be in [0, 1], got 1.5", 3},
     {"shifting_negative",
      "numerics:\n  dx: 0.01\n  shifting: {enabled: true, coefficient: -1}\n" MIN_DOMAIN MIN_FLUID
          MIN_TIME,
@@ -878,32 +854,10 @@ YAML::Node lookup(const YAML::Node& node, const std::string& path) {
 TEST(CaseKeys, RegistryDefaultsAreTheCaseSpecDefaults) {
   const YAML::Node minimal = YAML::Load(case_to_yaml(load_case_from_string(kMinimalCase, "m")));
   const YAML::Node flume = YAML::Load(case_to_yaml(load_case_from_string(kMinimalFlumeCase, "f")));
-  const YAML::Node local = YAML::Load(case_to_yaml(load_case_from_string(
-      "numerics: {dx: 0.01, ppe: {hydrostatic_split: true, split_level: local}}\n"
-      "domain: {min: [0, 0], max: [1, 1]}\nfluid: [{box: {min: [0, 0], max: [0.5, 0.5]}}]\n"
-      "time: {end: 1}\n",
-      "l")));
-  // The legacy scheme's keys are written for a legacy case only.
-  const YAML::Node legacy = YAML::Load(case_to_yaml(load_case_from_string(
-      "numerics: {dx: 0.01, scheme: legacy}\n"
-      "domain: {min: [0, 0], max: [1, 1]}\nfluid: [{box: {min: [0, 0], max: [0.5, 0.5]}}]\n"
-      "time: {end: 1}\n",
-      "g")));
-  const auto is_legacy_key = [](const std::string& p) {
-    for (const char* k : {"numerics.pressure_gradient", "numerics.ppe.operator",
-                          "numerics.ppe.source", "numerics.ppe.mixed_weight",
-                          "numerics.ppe.reference", "numerics.ppe.hydrostatic_split",
-                          "numerics.ppe.split_level"})
-      if (p == k) return true;
-    return false;
-  };
   int checked = 0;
   for (const auto& k : case_key_docs()) {
-    // flow.* exists only in a periodic flume, numerics.ppe.split_layer only with the local level.
-    const YAML::Node& resolved = k.path.rfind("flow.", 0) == 0                 ? flume
-                                 : k.path == "numerics.ppe.split_layer" ? local
-                                 : is_legacy_key(k.path)                 ? legacy
-                                                                        : minimal;
+    // flow.* exists only in a periodic flume.
+    const YAML::Node& resolved = k.path.rfind("flow.", 0) == 0 ? flume : minimal;
     if (k.type == "map" || k.default_value == "required" || k.path.find('[') != std::string::npos ||
         k.path.find('.') == std::string::npos) {
       continue;

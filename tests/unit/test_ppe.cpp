@@ -8,7 +8,6 @@
 #include <Eigen/IterativeLinearSolvers>
 #include <omp.h>
 
-#include "porosph/solver/consistent_projection.hpp"
 #include "porosph/solver/parallel_cg.hpp"
 #include "porosph/solver/ppe.hpp"
 
@@ -92,7 +91,6 @@ TEST_P(PpeManufactured, SolvesToTheManufacturedPressure) {
 INSTANTIATE_TEST_SUITE_P(
     KernelsAndSolvers, PpeManufactured,
     ::testing::Values(ManufacturedCase{KernelKind::cubic_spline, PpeSolverKind::cg_jacobi},
-                      ManufacturedCase{KernelKind::cubic_spline, PpeSolverKind::bicgstab_jacobi},
                       ManufacturedCase{KernelKind::wendland_c2, PpeSolverKind::cg_jacobi},
                       ManufacturedCase{KernelKind::cubic_spline, PpeSolverKind::amg_pcg},
                       ManufacturedCase{KernelKind::wendland_c2, PpeSolverKind::amg_pcg}));
@@ -161,7 +159,7 @@ void expect_same_solution(const Eigen::SparseMatrix<double, Eigen::RowMajor>& A,
   EXPECT_LE((x_amg - x_cg).lpNorm<Eigen::Infinity>(), 1e-7 * x_cg.lpNorm<Eigen::Infinity>());
 }
 
-TEST(PpeAmg, SameSolutionAsEigenCgOnShaoLoAndConsistentSystems) {
+TEST(PpeAmg, SameSolutionAsEigenCgOnTheShaoLoSystem) {
   const Real dx = 0.02, h = 1.3 * dx, rho0 = 1000.0;
   auto p_exact = [](const VecD& x) { return 1000.0 * (1.0 + x[0] * x[0] + 0.5 * x[1]); };
   Lattice L = make_lattice(dx, 3, rho0, p_exact);
@@ -176,13 +174,6 @@ TEST(PpeAmg, SameSolutionAsEigenCgOnShaoLoAndConsistentSystems) {
   assemble_ppe_system(PpeAssembly{L.ps, ctx, kernel, 0.01 * h * h, source}, sys);
   expect_same_solution(sys.A, sys.rhs);
 
-  // The consistent operator D G (a wider stencil, not an M-matrix) on a divergent velocity.
-  for (std::size_t i = 0; i < L.ps.size(); ++i) L.ps.u[i] = VecD{{L.ps.r[i][0], 0.3 * L.ps.r[i][1]}};
-  ConsistentSystem csys;
-  assemble_consistent(ConsistentInput{L.ps, ctx, kernel, rho0, VecD{{0.0, -9.81}}}, csys);
-  ASSERT_GT(csys.A.rows(), 0);
-  const Eigen::VectorXd rhs = consistent_rhs(csys, L.ps, 1e-3, 1.0, std::vector<Real>(L.ps.size(), 0.0));
-  expect_same_solution(csys.A, rhs);
 }
 
 /// The parallel CG (parallel_cg.hpp) against Eigen's ConjugateGradient + Jacobi on a 5-point
@@ -247,70 +238,6 @@ TEST(ParallelCg, MatchesEigenCgAndIsIndependentOfTheThreadCount) {
   }
 }
 
-/// The consistent operator is assembled row by row from the neighbour lists; the oracle is the
-/// same product formed with Eigen's general sparse products: A = G^T V G + eps E^T E, E the wall
-/// rows (p_w - sum_f a_wf p_f), eps = 0.1 mean |diag(G^T V G)|. Agreement to round-off.
-TEST(ConsistentAssembly, RowByRowProductEqualsSparseProducts) {
-  const Real dx = 0.02, h = 1.3 * dx, rho0 = 1000.0;
-  Lattice L = make_lattice(dx, 3, rho0, [](const VecD&) { return 0.0; });
-  // Three rows of wall particles below the square, normal +y.
-  std::int64_t id = static_cast<std::int64_t>(L.ps.size());
-  for (int j = 1; j <= 3; ++j)
-    for (int i = -3; i < 53; ++i) {
-      L.ps.push_back(VecD{{(i + 0.5) * dx, -3 * dx - (j - 0.5) * dx}}, VecD{}, rho0 * dx * dx,
-                     ParticleKind::wall, id++);
-      L.ps.rho.back() = rho0;
-      L.ps.normal.back() = VecD{{0.0, 1.0}};
-    }
-  for (std::size_t i = 0; i < L.ps.size(); ++i) L.ps.u[i] = VecD{{0.1 * L.ps.r[i][1], 0.0}};
-  const Kernel kernel = CubicSpline(h);
-  CellGrid grid(L.per, 2 * h);
-  NeighborList nl;
-  nl.build(grid, L.per, L.ps.r, 2 * h);
-  const PairContext ctx{nl, L.per, L.ps.r, 2 * h};
-  ConsistentSystem sys;
-  ConsistentInput in{L.ps, ctx, kernel, rho0, VecD{{0.0, -9.81}}};
-  assemble_consistent(in, sys);
-
-  using Mat = Eigen::SparseMatrix<double, Eigen::RowMajor>;
-  const Eigen::Index nf = static_cast<Eigen::Index>(sys.slot_of_fluid.size());
-  Eigen::VectorXd vol2(2 * nf);
-  for (Eigen::Index f = 0; f < nf; ++f) vol2[2 * f] = vol2[2 * f + 1] = sys.vol[f];
-  const Mat D = sys.G.transpose() * vol2.asDiagonal();
-  const Mat DG = (D * sys.G).pruned();
-  std::vector<Eigen::Triplet<double>> trip;
-  std::vector<double> b;
-  int rows = 0;
-  for (std::size_t w = 0; w < L.ps.size(); ++w) {
-    if (L.ps.kind[w] != ParticleKind::wall || sys.unknown_of[w] < 0) continue;
-    trip.emplace_back(rows, sys.unknown_of[w], 1.0);
-    for (const auto& [f, a] : sys.wall_weights[w])
-      if (sys.unknown_of[f] >= 0) trip.emplace_back(rows, sys.unknown_of[f], -a);
-    b.push_back(sys.wall_constant[w]);
-    ++rows;
-  }
-  ASSERT_GT(rows, 50);
-  Mat E(rows, DG.cols());
-  E.setFromTriplets(trip.begin(), trip.end());
-  const Real eps = 0.1 * DG.diagonal().cwiseAbs().mean();
-  const Mat A_ref = DG + eps * Mat(E.transpose() * E);
-  ASSERT_EQ(sys.A.rows(), A_ref.rows());
-  EXPECT_LT((sys.A - A_ref).norm(), 1e-13 * A_ref.norm());
-  const Eigen::VectorXd pen_ref =
-      eps * (E.transpose() * Eigen::Map<const Eigen::VectorXd>(b.data(), rows));
-  EXPECT_LE((sys.penalty_rhs - pen_ref).norm(), 1e-13 * pen_ref.norm());
-  // The right-hand side D u* / dt with D = G^T V.
-  Eigen::VectorXd u(2 * nf);
-  for (Eigen::Index f = 0; f < nf; ++f) {
-    u[2 * f] = L.ps.u[sys.slot_of_fluid[static_cast<std::size_t>(f)]][0];
-    u[2 * f + 1] = L.ps.u[sys.slot_of_fluid[static_cast<std::size_t>(f)]][1];
-  }
-  const Eigen::VectorXd rhs = consistent_rhs(sys, L.ps, 1e-3, 1.0, std::vector<Real>(L.ps.size(), 0.0));
-  const Eigen::VectorXd rhs_ref = D * (u / 1e-3 - sys.c) + sys.penalty_rhs;
-  EXPECT_LT((rhs - rhs_ref).norm(), 1e-13 * rhs_ref.norm());
-}
-
-
 /// The Shao & Lo system of lattice L (neighbour list at its current positions) with source b.
 PpeSystem shao_lo_system(const Lattice& L, Real h, Real b) {
   CellGrid grid(L.per, 2 * h);
@@ -330,23 +257,22 @@ std::vector<std::int64_t> ids_of_rows(const Lattice& L, const PpeSystem& sys) {
   return ids;
 }
 
-/// A hierarchy kept from one system to the next (AmgHierarchy): on a later system whose
-/// particles have moved, been re-sorted (rows in another order) and partly become Dirichlet
-/// particles, the solve reuses it (no new set-up) and still meets the tolerance on the true
-/// residual, with the same solution as a fresh solve to within what the tolerance allows;
-/// reset_hierarchy() makes the next solve set up afresh.
-TEST(PpeAmg, KeptHierarchyServesAMovedReorderedSystem) {
+/// The row-id solve (AmgHierarchy: our PCG and V-cycle over a fresh BoomerAMG hierarchy of the
+/// filtered matrix) on a system whose particles have moved, been re-sorted (rows in another
+/// order) and partly become Dirichlet particles: each solve sets up its own hierarchy, meets
+/// the tolerance on the true residual, and agrees with hypre's own solve to within what the
+/// tolerance allows.
+TEST(PpeAmg, RowIdSolveOfAMovedReorderedSystemAgreesWithHypre) {
   const Real dx = 0.02, h = 1.3 * dx, rho0 = 1000.0, tol = 1e-8;
   auto p_exact = [](const VecD& x) { return 1000.0 * (1.0 + x[0] * x[0] + 0.5 * x[1]); };
   Lattice L = make_lattice(dx, 3, rho0, p_exact);
-  PpeSolver kept(PpeSolverKind::amg_pcg, tol, 5000);
+  PpeSolver solver(PpeSolverKind::amg_pcg, tol, 5000);
 
   PpeSystem s0 = shao_lo_system(L, h, 2.0);
   const std::vector<std::int64_t> ids0 = ids_of_rows(L, s0);
   Eigen::VectorXd x0;
-  const PpeResult r0 = kept.solve(s0, x0, &ids0);
-  ASSERT_TRUE(r0.converged);
-  EXPECT_EQ(kept.amg_setups(), 1);
+  ASSERT_TRUE(solver.solve(s0, x0, &ids0).converged);
+  EXPECT_EQ(solver.amg_setups(), 1);
 
   // Move every particle by up to 0.1 dx (a smooth, deterministic field), flag a column of
   // interior particles as surface, and reverse the store's order.
@@ -363,39 +289,25 @@ TEST(PpeAmg, KeptHierarchyServesAMovedReorderedSystem) {
   const std::vector<std::int64_t> ids1 = ids_of_rows(L, s1);
   ASSERT_NE(ids1.front(), ids0.front());
 
-  Eigen::VectorXd x_kept = Eigen::VectorXd::Zero(s1.A.rows());
+  Eigen::VectorXd x1 = Eigen::VectorXd::Zero(s1.A.rows());
   const Eigen::VectorXd b1 = s1.rhs;
-  const PpeResult r1 = kept.solve(s1, x_kept, &ids1);
-  ASSERT_TRUE(r1.converged);
-  EXPECT_EQ(kept.amg_setups(), 1) << "the kept hierarchy was not reused";
-  EXPECT_LE((b1 - s1.A * x_kept).norm(), 1.01 * tol * b1.norm());
+  ASSERT_TRUE(solver.solve(s1, x1, &ids1).converged);
+  EXPECT_EQ(solver.amg_setups(), 2) << "every solve sets up its own hierarchy";
+  EXPECT_EQ(solver.amg_solves(), 2);
+  EXPECT_LE((b1 - s1.A * x1).norm(), 1.01 * tol * b1.norm());
 
-  Eigen::VectorXd x_fresh = Eigen::VectorXd::Zero(s1.A.rows());
+  Eigen::VectorXd x_hypre = Eigen::VectorXd::Zero(s1.A.rows());
   PpeSystem s1_copy = s1;
   s1_copy.rhs = b1;
-  ASSERT_TRUE(PpeSolver(PpeSolverKind::amg_pcg, tol, 5000).solve(s1_copy, x_fresh).converged);
-  EXPECT_LE((s1.A * (x_kept - x_fresh)).norm(), 2.02 * tol * b1.norm());
-
-  // The renewal rule: a solve that needed more than twice the fresh count (+2) renews.
-  const bool renew = r1.iterations > 2 * r0.iterations + 2;
-  Eigen::VectorXd x2 = x_kept;
-  s1.rhs = 1.5 * b1;
-  ASSERT_TRUE(kept.solve(s1, x2, &ids1).converged);
-  EXPECT_EQ(kept.amg_setups(), renew ? 2 : 1);
-
-  kept.reset_hierarchy();
-  const long before = kept.amg_setups();
-  s1.rhs = b1;
-  ASSERT_TRUE(kept.solve(s1, x2, &ids1).converged);
-  EXPECT_EQ(kept.amg_setups(), before + 1);
-  EXPECT_EQ(kept.amg_solves(), 4);
+  ASSERT_TRUE(PpeSolver(PpeSolverKind::amg_pcg, tol, 5000).solve(s1_copy, x_hypre).converged);
+  EXPECT_LE((s1.A * (x1 - x_hypre)).norm(), 2.02 * tol * b1.norm());
 }
 
-// The kept hierarchy's cycle is ours (solver/amg_cycle), with its finest level split between the
+// The row-id solve's cycle is ours (solver/amg_cycle), with its finest level split between the
 // threads once the system has 4096 rows or more. On 10,000 unknowns and 3 threads (3 blocks of
 // the hybrid smoother) it must still solve to the tolerance, agree with a fresh hypre solve,
 // and need at most 1.5x the iterations of the one-block cycle.
-TEST(PpeAmg, KeptHierarchyOnThreeThreadsSolvesAsOnOne) {
+TEST(PpeAmg, RowIdSolveOnThreeThreadsSolvesAsOnOne) {
   const Real dx = 0.01, h = 1.3 * dx, rho0 = 1000.0, tol = 1e-8;
   auto p_exact = [](const VecD& x) { return 1000.0 * (1.0 + x[0] * x[0] + 0.5 * x[1]); };
   Lattice L = make_lattice(dx, 3, rho0, p_exact);
@@ -408,10 +320,10 @@ TEST(PpeAmg, KeptHierarchyOnThreeThreadsSolvesAsOnOne) {
   Eigen::VectorXd x[2];
   for (const int k : {0, 1}) {
     omp_set_num_threads(k == 0 ? 1 : 3);
-    PpeSolver kept(PpeSolverKind::amg_pcg, tol, 5000);
+    PpeSolver solver(PpeSolverKind::amg_pcg, tol, 5000);
     PpeSystem sk = s;
     x[k] = Eigen::VectorXd::Zero(s.A.rows());
-    const PpeResult r = kept.solve(sk, x[k], &ids);
+    const PpeResult r = solver.solve(sk, x[k], &ids);
     ASSERT_TRUE(r.converged) << (k == 0 ? 1 : 3) << " threads";
     EXPECT_LE((b - s.A * x[k]).norm(), 1.01 * tol * b.norm());
     iterations[k] = r.iterations;

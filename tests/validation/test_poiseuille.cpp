@@ -80,30 +80,19 @@ TEST(Poiseuille, ProductionSchemeProfileMatchesSeriesSolution) {
   expect_series_profile(spec, "production");
 }
 
-// The legacy scheme's two PPE operators, each with both solvers: they exercise
-// numerics.ppe.operator, a legacy-only key, and stay until it is deleted (issue 28 item 1).
-struct Param {
-  std::string name;
-  std::string operator_name;
-  std::string solver = "cg_jacobi";
-};
+// The paper's scheme (numerics.scheme: wu2020: Shao & Lo Laplacian, density-invariant source,
+// symmetric gradient, the projection at r*) with either PPE solver.
+class PaperScheme : public ::testing::TestWithParam<std::string> {};
 
-class Poiseuille : public ::testing::TestWithParam<Param> {};
-
-TEST_P(Poiseuille, ProfileMatchesSeriesSolution) {
-  const CaseSpec spec =
-      poiseuille_case("{dx: 5.0e-5, dt_max: 1.0e-2, ppe: {operator: " + GetParam().operator_name +
-                      ", solver: " + GetParam().solver + "}}");
-  ASSERT_EQ(spec.numerics.scheme, SchemeKind::legacy);
-  expect_series_profile(spec, GetParam().name);
+TEST_P(PaperScheme, PoiseuilleProfileMatchesSeriesSolution) {
+  const CaseSpec spec = poiseuille_case(
+      "{dx: 5.0e-5, dt_max: 1.0e-2, scheme: wu2020, ppe: {solver: " + GetParam() + "}}");
+  ASSERT_EQ(spec.numerics.scheme, SchemeKind::wu2020);
+  expect_series_profile(spec, "wu2020_" + GetParam());
 }
 
-INSTANTIATE_TEST_SUITE_P(Operators, Poiseuille,
-                         ::testing::Values(Param{"consistent", "consistent"},
-                                           Param{"shao_lo", "shao_lo"},
-                                           Param{"consistent_amg", "consistent", "amg_pcg"},
-                                           Param{"shao_lo_amg", "shao_lo", "amg_pcg"}),
-                         [](const auto& param_info) { return param_info.param.name; });
+INSTANTIATE_TEST_SUITE_P(Solvers, PaperScheme, ::testing::Values("cg_jacobi", "amg_pcg"),
+                         [](const auto& param_info) { return param_info.param; });
 
 }  // namespace
 }  // namespace porosph

@@ -14,12 +14,8 @@
 //  - Still water around a porous block with vertical faces on the bed: at rest (max speed under
 //    1 % of sqrt(g H) over 0.2 s) and no particle inside the water flagged as free surface.
 //
-// These analytic tests run the production scheme (docs/decisions/0010-production-scheme.md),
-// no scheme keys, with water's viscosity (nu = 1e-6). Two tests exercise options of the legacy
-// scheme and keep it until those are deleted (issue 28 item 1):
-// PorousCurrent.LowPorosityBlockKeepsItsDensityWithTheKernelReference (the legacy flume scheme:
-// mixed source, hydrostatic split on the local level) and
-// PorousStillWater.ShiftedBlockStaysAtRestWithTheHydrostaticSplit (the hydrostatic split).
+// These tests run the production scheme (docs/decisions/0010-production-scheme.md), no scheme
+// keys, with water's viscosity (nu = 1e-6).
 //
 // Porosity 0.64 (lattice spacing dx / 0.8 = 1.25 dx inside the zone) tiles the periodic boxes
 // exactly; the tank uses the Liu et al. (1999) rock, n = 0.49, d50 = 15.9 mm (wu2020 closure).
@@ -621,11 +617,10 @@ time: {end: 1}
 // with the kernel average of n (numerics.porosity_reference: kernel, docs/porous.md §12) the
 // water in and around the block keeps rho* within a few per cent of its reference while the
 // current passes through it, and the channel keeps its volume.
-// LEGACY SCHEME (issue 28 item 5): the run names the legacy flume scheme's keys (mixed source,
-// hydrostatic split on the local level). Without them (the production scheme) the point
-// reference stops at t = 0.06 s as it should and the volume holds (0.25 %), but rho* /
-// (n_ref rho0) around the block reaches [0.877, 1.160] against [0.85, 1.15]: the production
-// projection relaxes no compression beside a porous zone (docs/decisions/0010, item 7).
+// The production scheme (no scheme keys). Its compression relaxation beside a zone acts, with h
+// scaling, against the kernel reference only (decision 0010 item 7): the point reference stops
+// at t = 0.06 s as it should; with the kernel reference rho* / (n_ref rho0) around the block
+// stays within [0.868, 1.119] (at the plain zone band of 15 %: up to 1.216).
 std::string low_porosity_channel(const std::string& reference) {
   return fmt::format(R"(
 name: low_porosity_channel
@@ -638,9 +633,6 @@ numerics:
   porosity_reference: {}
   cfl: 0.2
   dt_max: 0.02
-  pressure_gradient: symmetric
-  ppe: {{operator: consistent, source: mixed, mixed_weight: 0.1, solver: amg_pcg, tolerance: 1.0e-3,
-        hydrostatic_split: true, split_level: local}}
   shifting: {{enabled: true, coefficient: 2.0}}
 fluid:
   - box: {{min: [0, 0], max: [12.0, 0.6]}}
@@ -696,56 +688,19 @@ TEST(PorousCurrent, LowPorosityBlockKeepsItsDensityWithTheKernelReference) {
       "fastest {:.3f} m/s\n",
       steps, sim.time(), lo, hi, 100 * worst_volume, in_block, block_speed);
   EXPECT_GE(sim.time(), kEnd - 1e-12);
-  // The extremes over ~100 particles and every step (measured 0.902 and 1.116): the PPE holds
-  // the divergence and corrects a tenth of the density error a step (mixed_weight 0.1), so
-  // a few per cent per particle remain; with the point reference the same particles reach 1.5.
+  // The extremes over ~100 particles and every step (measured 0.868 and 1.119): the projection
+  // holds the divergence and relaxes compression beyond 5 % of n_ref rho0, so a few per cent
+  // per particle remain; with the point reference the same particles reach 1.5.
   EXPECT_GT(lo, 0.85);
   EXPECT_LT(hi, 1.15);
-  // Against sum m / rho0 (measured 0.61 %, most of it the first step's).
+  // Against sum m / rho0 (measured 0.23 %, most of it the first step's).
   EXPECT_LT(worst_volume, 0.01);
   // The block still holds its water: 0.3 m x 0.3 m at the number density n / dx^2 is 9
-  // particles (measured 10 at t = 2 s).
+  // particles (measured 10-12 at t = 2 s).
   ASSERT_GE(in_block, 9u);
   // The pore water moves (the block is no wall) and slower than the current over it.
   EXPECT_GT(block_speed, 0.05);
   EXPECT_LT(block_speed, 1.0);
-}
-
-// The same tank with the block shifted by half a cell (faces at x = 0.175, 0.325, on lattice
-// points of the clear water), which the corrected gradient does not keep at rest (0.03 m/s after
-// one step, 0.07 m/s at 0.05 s; docs/flumes.md at 836830c), under the default symmetric gradient
-// with the hydrostatic split (docs/decisions/0007-hydrostatic-split.md): gravity and the
-// hydrostatic pressure cancel exactly, also across the block's interface layer, so nothing is
-// left for the discrete operators to get wrong. The written pressure is the full pressure,
-// rho0 g (level - y) inside the block too (not n rho0 g), level the top row at t = 0.
-TEST(PorousStillWater, ShiftedBlockStaysAtRestWithTheHydrostaticSplit) {
-  const CaseSpec spec = test::case_from_yaml(
-      still_block_case(0.175, 0.325,
-                       "ppe: {operator: consistent, source: divergence, tolerance: 1.0e-8, "
-                       "hydrostatic_split: true}"));
-  ASSERT_EQ(spec.numerics.pressure_gradient, PressureGradientKind::symmetric);
-  Simulation sim(spec);
-  const Real level = sim.solver().params().hydrostatic_level;
-  EXPECT_NEAR(level, 0.215, 1e-12);  // the top row of the dx lattice
-  Real max_speed = 0;
-  test::run_until(sim, 0.2, [&](const Simulation& s, const StepStats&) {
-    max_speed = std::max(max_speed, s.totals().max_speed);
-  });
-  const auto& ps = sim.particles();
-  Real worst_p = 0;
-  std::size_t in_block = 0;
-  for (std::size_t i = 0; i < ps.size(); ++i) {
-    if (ps.kind[i] != ParticleKind::fluid) continue;
-    if (ps.zone[i] == 0 && ps.n[i] < 0.5) ++in_block;
-    worst_p = std::max(worst_p, std::abs(ps.p[i] - kRho * kGrav * (level - ps.r[i][1])));
-  }
-  fmt::print(
-      "shifted still block, hydrostatic split: max speed {:.3e} m/s over 0.2 s, largest "
-      "|p - rho0 g (level - y)| {:.3e} Pa ({} particles inside the block)\n",
-      max_speed, worst_p, in_block);
-  ASSERT_GT(in_block, 25u);
-  EXPECT_LT(max_speed, 1e-6 * std::sqrt(kGrav * 0.22));
-  EXPECT_LT(worst_p, 1e-6 * kRho * kGrav * 0.22);
 }
 
 // The shifted block of the test above under the production scheme (no scheme keys): its

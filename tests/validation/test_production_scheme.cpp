@@ -103,6 +103,62 @@ time: {end: 10}
   expect_still(run_still(yaml, H, 10.0, 0.6 * dx, 1.5 * dx), H, "still tank");
 }
 
+// A sealed pocket of water (a 0.4 m x 0.2 m box with walls on all four sides, full) beside an
+// open tank of the same water: the pocket's unknowns form a block of the matrix with no
+// free-surface particle while the tank's have one, a pure Neumann block that made the solve fail
+// at the second step (relative residual 1.2 after 41 iterations, p = -9e16 Pa). Its highest
+// particle anchors it at p = 0 (PressureProjection::anchor_closed_components), its walls
+// unclamped as a closed tank's. Both stay at rest for 1 s, every solve within 20 iterations,
+// and the pocket carries the hydrostatic difference rho0 g (y_top - y_bottom) between its top
+// and bottom rows within 1 %.
+TEST_F(ProductionScheme, SealedPocketBesideOpenWaterStaysAtRest) {
+  constexpr Real H = 0.2, dx = 0.01;
+  Simulation sim(test::case_from_yaml(R"(
+name: sealed_and_open
+domain: {min: [-0.05, -0.05], max: [1.05, 0.4]}
+physics: {gravity: [0, -9.81], density: 1000, viscosity: 1.0e-6}
+numerics: {dx: 0.01, dt_max: 0.004}
+fluid:
+  - box: {min: [0, 0], max: [0.4, 0.2]}
+  - box: {min: [0.6, 0], max: [1.0, 0.2]}
+walls:
+  - tank: {min: [0, 0], max: [0.4, 0.35], sides: [left, right, bottom]}
+  - tank: {min: [0.6, 0], max: [1.0, 0.2], sides: [left, right, bottom, top]}
+time: {end: 1}
+)"));
+  Real max_speed = 0;
+  int max_iterations = 0;
+  std::size_t flags0 = 0, flags_min = ~std::size_t{0}, flags_max = 0;
+  test::run_until(sim, 1.0, [&](const Simulation& s, const StepStats& st) {
+    max_speed = std::max(max_speed, s.totals().max_speed);
+    max_iterations = std::max(max_iterations, st.ppe_iterations);
+    if (flags0 == 0) flags0 = st.surface_particles;
+    flags_min = std::min(flags_min, st.surface_particles);
+    flags_max = std::max(flags_max, st.surface_particles);
+  });
+  const auto& ps = sim.particles();
+  Real top_sum = 0, bottom_sum = 0, y_top = 0, y_bottom = 0;
+  int top_n = 0, bottom_n = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.kind[i] != ParticleKind::fluid || ps.r[i][0] < 0.5) continue;
+    if (ps.r[i][1] > H - dx) top_sum += ps.p[i], y_top += ps.r[i][1], ++top_n;
+    if (ps.r[i][1] < dx) bottom_sum += ps.p[i], y_bottom += ps.r[i][1], ++bottom_n;
+  }
+  ASSERT_GT(top_n, 0);
+  ASSERT_GT(bottom_n, 0);
+  const Real dp = bottom_sum / bottom_n - top_sum / top_n;
+  const Real dp_hydro = kRho0 * kG * (y_top / top_n - y_bottom / bottom_n);
+  fmt::print("sealed pocket beside open water: max speed {:.3e} m/s, at most {} PPE iterations a "
+             "step, surface flags {} (min {}, max {}); pocket bottom - top {:.2f} Pa against "
+             "rho0 g dy {:.2f} Pa\n",
+             max_speed, max_iterations, flags0, flags_min, flags_max, dp, dp_hydro);
+  EXPECT_LT(max_speed, 1e-3 * std::sqrt(kG * H));
+  EXPECT_LE(max_iterations, 20);
+  EXPECT_EQ(flags_min, flags0);
+  EXPECT_EQ(flags_max, flags0);
+  EXPECT_NEAR(dp, dp_hydro, 0.01 * dp_hydro);
+}
+
 // A periodic still channel 0.6 m long, water 0.25 m deep, with a porous block 0.2 m x 0.1 m on
 // the bed (d50 = 0.01 m): n = 0.5, and n = 0.125 with the flume cases' h_scaling: porosity and
 // a bed thick enough for the block's scaled kernel; 20 s.

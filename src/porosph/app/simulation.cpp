@@ -255,15 +255,7 @@ SolverParams solver_params_from_case(const CaseSpec& spec) {
   p.dt_min = nm.dt_min;
   p.free_surface_threshold = nm.free_surface_threshold;
   p.scheme = nm.scheme;
-  p.pressure_gradient = nm.pressure_gradient;
-  p.ppe_operator = nm.ppe.op;
-  p.ppe_source = nm.ppe.source;
-  p.ppe_mixed_weight = nm.ppe.mixed_weight;
   p.ppe_solver = nm.ppe.solver;
-  p.ppe_reference = nm.ppe.reference;
-  p.hydrostatic_split = nm.ppe.hydrostatic_split;
-  p.split_level = nm.ppe.split_level;
-  p.split_layer = nm.ppe.split_layer * nm.dx;
   p.ppe_tolerance = nm.ppe.tolerance;
   p.ppe_max_iterations = nm.ppe.max_iterations;
   p.damping_duration = nm.damping.duration;
@@ -394,26 +386,8 @@ ParticleStore particles_from_case(const CaseSpec& spec) {
                  "placing the particles", [&] { return place_particles(spec); });
 }
 
-namespace {
-
-/// The solver's parameters for the particles of t = 0: the hydrostatic split takes its zero
-/// level at the top of the water (the highest fluid particle, which the free-surface test
-/// flags), so that p' = 0 on a level surface at rest. A resumed run rebuilds the same t = 0
-/// particles from the case and so the same level.
-SolverParams params_for(const CaseSpec& spec, const ParticleStore& ps) {
-  SolverParams p = solver_params_from_case(spec);
-  if (!p.hydrostatic_split) return p;
-  Real top = -std::numeric_limits<Real>::infinity();
-  for (std::size_t i = 0; i < ps.size(); ++i)
-    if (ps.kind[i] == ParticleKind::fluid) top = std::max(top, ps.r[i][1]);
-  p.hydrostatic_level = top;
-  return p;
-}
-
-}  // namespace
-
 Simulation::Simulation(const CaseSpec& spec)
-    : spec_(spec), ps_(particles_from_case(spec)), solver_(params_for(spec, ps_)) {}
+    : spec_(spec), ps_(particles_from_case(spec)), solver_(solver_params_from_case(spec)) {}
 
 StepStats Simulation::step(Real dt_cap) {
   StepStats st;

@@ -78,58 +78,19 @@ std::vector<CaseKeyDoc> numerics_keys() {
        "fluid beside it, 2 h - dx / 2 (h scaled in a porous zone with h_scaling: porosity).",
        "[1, 10]"},
       {"numerics.scheme", "choice", "-", "production",
-       "The pressure, wall and free-surface scheme (docs/decisions/0010-production-scheme.md): "
-       "production, the default; wu2020, the paper's own (Shao & Lo Laplacian, "
-       "density-invariant source, symmetric gradient); legacy, the earlier variants chosen by "
-       "numerics.pressure_gradient and the numerics.ppe scheme keys (a case that gives any of "
-       "them and no scheme runs legacy).",
-       "production, wu2020, legacy"},
-      {"numerics.pressure_gradient", "choice", "-", "symmetric",
-       "Discrete pressure gradient in the momentum equation.", "symmetric, difference, corrected"},
+       "The pressure, wall and free-surface scheme: production, the default "
+       "(docs/decisions/0010-production-scheme.md); wu2020, the paper's own as it states it "
+       "(Shao & Lo Laplacian, density-invariant source, symmetric gradient, the projection at "
+       "r*), to compare with. The keys of the earlier variants (numerics.pressure_gradient, "
+       "numerics.ppe.operator, source, mixed_weight, reference, hydrostatic_split, "
+       "split_level, split_layer) are removed (docs/decisions/0014-one-scheme.md).",
+       "production, wu2020"},
       {"numerics.ppe", "map", "-", "-", "Pressure Poisson equation.", ""},
-      {"numerics.ppe.operator", "choice", "-", "consistent",
-       "Pressure Poisson operator: shao_lo (the paper's Laplacian, eq. 6) or consistent (the "
-       "product of the corrector's divergence and gradient; see docs/decisions).",
-       "shao_lo, consistent"},
-      {"numerics.ppe.source", "choice", "-", "divergence",
-       "Source term: density invariance, velocity divergence, or a weighted mix of both.",
-       "density, divergence, mixed"},
-      {"numerics.ppe.mixed_weight", "real", "-", "0.5",
-       "Weight of the density-invariant part when source is mixed (ignored otherwise).", "[0, 1]"},
       {"numerics.ppe.solver", "choice", "-", "amg_pcg",
-       "Linear solver and preconditioner: hypre BoomerAMG as the preconditioner of PCG (GMRES "
-       "for a non-symmetric system; with the production scheme and operator shao_lo the "
-       "hierarchy is kept over steps while it serves), or Eigen CG or BiCGSTAB with Jacobi "
-       "(docs/performance.md). The default is amg_pcg with numerics.scheme production and "
-       "cg_jacobi with wu2020 and legacy.",
-       "cg_jacobi, bicgstab_jacobi, amg_pcg"},
-      {"numerics.ppe.reference", "choice", "-", "none",
-       "What the consistent projection makes divergence-free: the velocity (none), or its "
-       "deviation from the solenoidal reference flow of flow.damping_zone's inflow profile, "
-       "turned to zero around porous zones through its stream function (inflow; needs "
-       "operator: consistent and a damping zone; "
-       "docs/decisions/0006-reference-flow-projection.md).",
-       "none, inflow"},
-      {"numerics.ppe.hydrostatic_split", "bool", "-", "false",
-       "The consistent projection solves for the pressure less the hydrostatic field of the "
-       "gravity along the non-periodic axes, zero at the top of the water at t = 0; that gravity "
-       "and its hydrostatic pressure gradient cancel exactly and leave the predictor "
-       "(docs/decisions/0007-hydrostatic-split.md). Needs operator: consistent.",
-       "true, false"},
-      {"numerics.ppe.split_level", "choice", "-", "initial",
-       "Level of the hydrostatic split: initial (the top of the water at t = 0, everywhere) or "
-       "local (the water's own level eta(x), found from the particles at every step, so that "
-       "the split's pressure vanishes on a wavy surface and the predictor takes the surface "
-       "slope force -|g| eta'(x); docs/decisions/0007-hydrostatic-split.md). local needs "
-       "hydrostatic_split: true.",
-       "initial, local"},
-      {"numerics.ppe.split_layer", "real", "-", "6",
-       "With split_level: local, the depth below the water's level, in particle spacings, over "
-       "which the split fades in: the water within it is computed as without the split and the "
-       "water below it without the hydrostatic pressure (p_h = rho0 |g| S(eta - y), S C1, S(d) "
-       "= d below the layer; docs/decisions/0007-hydrostatic-split.md). 0: the split reaches "
-       "the level, which grows waves. Only with split_level: local.",
-       ">= 0"},
+       "Linear solver and preconditioner: hypre BoomerAMG, a fresh hierarchy every step, as the "
+       "preconditioner of PCG (GMRES for a non-symmetric system), or CG with Jacobi, a check "
+       "that needs no hypre set-up (docs/decisions/0012-ppe-linear-solver.md).",
+       "amg_pcg, cg_jacobi"},
       {"numerics.ppe.tolerance", "real", "-", "1e-05",
        "Relative residual |b - Ax| / |b| at which the solve stops.", "(0, 1)"},
       {"numerics.ppe.max_iterations", "integer", "-", "5000",
@@ -143,7 +104,7 @@ std::vector<CaseKeyDoc> numerics_keys() {
       {"numerics.shifting", "map", "-", "-", "Fickian particle shifting (Lind et al. 2012).", ""},
       {"numerics.shifting.enabled", "bool", "-", "true",
        "Whether particles are shifted. The default is true with numerics.scheme production (its "
-       "shifting is part of the scheme) and false with wu2020 and legacy.", ""},
+       "shifting is part of the scheme) and false with wu2020.", ""},
       {"numerics.shifting.coefficient", "real", "-", "2",
        "A in the shifting diffusivity D = A h |u|_max dt (ignored when disabled).", ">= 0"},
       {"numerics.packing", "map", "-", "-",

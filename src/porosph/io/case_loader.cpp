@@ -101,6 +101,17 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
   return row[b.size()];
 }
 
+/// The keys of the scheme variants removed in favour of the one production scheme
+/// (docs/decisions/0014-one-scheme.md): a case that still names one gets told so.
+bool is_removed_scheme_key(const std::string& map_path, const std::string& key) {
+  if (map_path == "numerics") return key == "pressure_gradient";
+  if (map_path != "numerics.ppe") return false;
+  for (const char* k : {"operator", "source", "mixed_weight", "reference", "hydrostatic_split",
+                        "split_level", "split_layer"})
+    if (key == k) return true;
+  return false;
+}
+
 /// "; did you mean 'x'?" for the closest of `known` within edit distance 2, else "".
 std::string suggestion(const std::string& word, const std::vector<std::string>& known) {
   std::size_t best = 3;
@@ -340,6 +351,11 @@ class MapReader {
       const std::string key = kv.first.Scalar();
       if (!seen.insert(key).second) fail_at(ctx_, at, child(printable(key)), "duplicate key");
       if (std::find(known.begin(), known.end(), key) != known.end()) continue;
+      if (is_removed_scheme_key(normalize_key_path(path_), key))
+        fail_at(ctx_, at, child(printable(key)),
+                "removed with the scheme variants it chose: a case runs the production scheme, "
+                "or the paper's with numerics.scheme: wu2020 "
+                "(docs/decisions/0014-one-scheme.md)");
       const std::string hint = suggestion(key, known);
       fail_at(
           ctx_, at, child(printable(key)),
@@ -379,34 +395,11 @@ constexpr Choices<PorosityReferenceKind, 2> porosity_reference_choices() {
 constexpr Choices<TurbulenceKind, 2> turbulence_choices() {
   return {{{"laminar", TurbulenceKind::laminar}, {"smagorinsky", TurbulenceKind::smagorinsky}}};
 }
-constexpr Choices<PpeOperatorKind, 2> operator_choices() {
-  return {{{"shao_lo", PpeOperatorKind::shao_lo}, {"consistent", PpeOperatorKind::consistent}}};
+constexpr Choices<SchemeKind, 2> scheme_choices() {
+  return {{{"production", SchemeKind::production}, {"wu2020", SchemeKind::wu2020}}};
 }
-constexpr Choices<PpeReferenceKind, 2> reference_choices() {
-  return {{{"none", PpeReferenceKind::none}, {"inflow", PpeReferenceKind::inflow}}};
-}
-constexpr Choices<SplitLevelKind, 2> split_level_choices() {
-  return {{{"initial", SplitLevelKind::initial}, {"local", SplitLevelKind::local}}};
-}
-constexpr Choices<SchemeKind, 3> scheme_choices() {
-  return {{{"production", SchemeKind::production},
-           {"wu2020", SchemeKind::wu2020},
-           {"legacy", SchemeKind::legacy}}};
-}
-constexpr Choices<PressureGradientKind, 3> gradient_choices() {
-  return {{{"symmetric", PressureGradientKind::symmetric},
-           {"difference", PressureGradientKind::difference},
-           {"corrected", PressureGradientKind::corrected}}};
-}
-constexpr Choices<PpeSourceKind, 3> source_choices() {
-  return {{{"density", PpeSourceKind::density},
-           {"divergence", PpeSourceKind::divergence},
-           {"mixed", PpeSourceKind::mixed}}};
-}
-constexpr Choices<PpeSolverKind, 3> solver_choices() {
-  return {{{"cg_jacobi", PpeSolverKind::cg_jacobi},
-           {"bicgstab_jacobi", PpeSolverKind::bicgstab_jacobi},
-           {"amg_pcg", PpeSolverKind::amg_pcg}}};
+constexpr Choices<PpeSolverKind, 2> solver_choices() {
+  return {{{"amg_pcg", PpeSolverKind::amg_pcg}, {"cg_jacobi", PpeSolverKind::cg_jacobi}}};
 }
 constexpr Choices<InitialVelocityKind, 3> velocity_choices() {
   return {{{"uniform", InitialVelocityKind::uniform},
@@ -646,15 +639,7 @@ PhysicsSpec read_physics(const MapReader& m) {
 
 PpeSpec read_ppe(const MapReader& m) {
   PpeSpec p;
-  p.source = read_choice(m, "source", source_choices(), p.source);
-  p.mixed_weight = m.get("mixed_weight", p.mixed_weight);
   p.solver = read_choice(m, "solver", solver_choices(), p.solver);
-  p.op = read_choice(m, "operator", operator_choices(), p.op);
-  p.reference = read_choice(m, "reference", reference_choices(), p.reference);
-  p.hydrostatic_split = m.get("hydrostatic_split", p.hydrostatic_split);
-  p.split_level = read_choice(m, "split_level", split_level_choices(), p.split_level);
-  p.split_layer_given = m.has("split_layer");
-  p.split_layer = m.get("split_layer", p.split_layer);
   p.tolerance = m.get("tolerance", p.tolerance);
   p.max_iterations = m.get("max_iterations", p.max_iterations);
   p.where = SourceRef{m.path(), m.line()};
@@ -705,39 +690,10 @@ NumericsSpec read_numerics(const MapReader& m) {
   }
   n.free_surface_threshold = m.get("free_surface_threshold", n.free_surface_threshold);
   n.wall_layers = m.get("wall_layers", n.wall_layers);
-  n.pressure_gradient =
-      read_choice(m, "pressure_gradient", gradient_choices(), n.pressure_gradient);
   n.ppe = read_ppe(m.map("ppe"));
-  // The scheme (docs/decisions/0010): a key of the legacy variants selects legacy, unless the
-  // case names another scheme, which these keys do not belong to.
-  const MapReader ppe = m.map("ppe");
-  const char* legacy_key = m.has("pressure_gradient") ? "pressure_gradient" : nullptr;
-  for (const char* k : {"operator", "source", "mixed_weight", "reference", "hydrostatic_split",
-                        "split_level", "split_layer"})
-    if (legacy_key == nullptr && ppe.has(k)) legacy_key = k;
-  if (m.has("scheme")) {
-    n.scheme = read_choice(m, "scheme", scheme_choices(), n.scheme);
-    if (n.scheme != SchemeKind::legacy && legacy_key != nullptr) {
-      const bool top = std::string(legacy_key) == "pressure_gradient";
-      (top ? m.field(legacy_key) : ppe.field(legacy_key))
-          .fail(fmt::format("belongs to numerics.scheme: legacy, not {}",
-                            name_of(scheme_choices(), n.scheme)));
-    }
-  } else {
-    n.scheme = legacy_key != nullptr ? SchemeKind::legacy : SchemeKind::production;
-  }
-  if (n.scheme == SchemeKind::wu2020) {
-    // The paper's scheme as it states it: Shao & Lo Laplacian, density-invariant source,
-    // symmetric gradient (paper eq. 3, 6, 16).
-    n.pressure_gradient = PressureGradientKind::symmetric;
-    n.ppe.op = PpeOperatorKind::shao_lo;
-    n.ppe.source = PpeSourceKind::density;
-  }
+  n.scheme = read_choice(m, "scheme", scheme_choices(), n.scheme);
   n.shifting = read_shifting(m.map("shifting"));
-  // The production scheme's PPE is an M-matrix that BoomerAMG solves in about ten iterations.
-  if (!ppe.has("solver") && n.scheme == SchemeKind::production)
-    n.ppe.solver = PpeSolverKind::amg_pcg;
-  // Shifting is part of the production scheme (docs/decisions/0010); the others shift only
+  // Shifting is part of the production scheme (docs/decisions/0010); the paper's shifts only
   // when asked.
   if (!m.map("shifting").has("enabled")) n.shifting.enabled = n.scheme == SchemeKind::production;
   n.damping = read_damping(m.map("damping"));
@@ -1188,37 +1144,8 @@ void check_damping_zone(const Ctx& ctx, const CaseSpec& s) {
             fmt::format("{} lies outside the domain (y from {} to {})", z.bed, d.lo[1], d.hi[1]));
 }
 
-/// numerics.ppe.reference: inflow builds its reference flow from the damping zone's profile and
-/// acts on the consistent projection only.
-void check_ppe_reference(const Ctx& ctx, const CaseSpec& s) {
-  const PpeSpec& p = s.numerics.ppe;
-  if (p.reference != PpeReferenceKind::inflow) return;
-  if (!s.flow.damping_zone)
-    fail_at(ctx, p.where.line, p.where.path + ".reference",
-            "inflow needs flow.damping_zone: the reference flow is its inflow profile");
-  if (p.op != PpeOperatorKind::consistent)
-    fail_at(ctx, p.where.line, p.where.path + ".reference",
-            "inflow needs numerics.ppe.operator: consistent");
-}
-
-/// numerics.ppe.hydrostatic_split changes the unknown of the consistent projection only.
-void check_hydrostatic_split(const Ctx& ctx, const CaseSpec& s) {
-  const PpeSpec& p = s.numerics.ppe;
-  if (p.hydrostatic_split && p.op != PpeOperatorKind::consistent)
-    fail_at(ctx, p.where.line, p.where.path + ".hydrostatic_split",
-            "true needs numerics.ppe.operator: consistent");
-  if (p.split_level == SplitLevelKind::local && !p.hydrostatic_split)
-    fail_at(ctx, p.where.line, p.where.path + ".split_level",
-            "local needs numerics.ppe.hydrostatic_split: true (it is the level of the split)");
-  if (p.split_layer_given && p.split_level != SplitLevelKind::local)
-    fail_at(ctx, p.where.line, p.where.path + ".split_layer",
-            "is the surface layer of the local level and needs numerics.ppe.split_level: local");
-}
-
 void check_case(const Ctx& ctx, const CaseSpec& s) {
   check_damping_zone(ctx, s);
-  check_hydrostatic_split(ctx, s);
-  check_ppe_reference(ctx, s);
   for (const auto& f : s.fluid) check_inside_domain(ctx, s.domain, f.shape, f.where);
   for (const auto& w : s.walls) {
     if (w.kind == WallKind::tank) {
@@ -1379,35 +1306,11 @@ std::string head_yaml(const CaseSpec& s) {
 }
 
 std::string numerics_yaml(const NumericsSpec& n) {
-  // The legacy scheme's keys are written only for it; a legacy case writes no scheme line (its
-  // keys select it), so that checkpoints of earlier runs still resume (their fingerprint is
-  // this text).
-  const bool legacy = n.scheme == SchemeKind::legacy;
-  const std::string scheme =
-      legacy ? std::string()
-             : fmt::format("  scheme: {}\n", name_of(scheme_choices(), n.scheme));
-  const std::string gradient =
-      legacy ? fmt::format("  pressure_gradient: {}\n",
-                           name_of(gradient_choices(), n.pressure_gradient))
-             : std::string();
-  const std::string ppe_legacy =
-      legacy
-          ? fmt::format(
-                "    operator: {}\n    source: {}\n    mixed_weight: {}\n    solver: {}\n"
-                "    reference: {}\n    hydrostatic_split: {}\n    split_level: {}\n{}",
-                name_of(operator_choices(), n.ppe.op), name_of(source_choices(), n.ppe.source),
-                num(n.ppe.mixed_weight), name_of(solver_choices(), n.ppe.solver),
-                name_of(reference_choices(), n.ppe.reference), bool_text(n.ppe.hydrostatic_split),
-                name_of(split_level_choices(), n.ppe.split_level),
-                // Only the local level has a surface layer (a key the variant does not use is
-                // an error).
-                n.ppe.split_level == SplitLevelKind::local
-                    ? fmt::format("    split_layer: {}\n", num(n.ppe.split_layer))
-                    : std::string())
-          : fmt::format("    solver: {}\n", name_of(solver_choices(), n.ppe.solver));
+  const std::string scheme = fmt::format("  scheme: {}\n", name_of(scheme_choices(), n.scheme));
+  const std::string ppe = fmt::format("    solver: {}\n", name_of(solver_choices(), n.ppe.solver));
   return fmt::format(
       "numerics:\n  dx: {}\n  h_over_dx: {}\n  kernel: {}\n  h_scaling: {}\n{}  cfl: {}\n  dt_max: {}\n"
-      "  dt_min: {}\n  free_surface_threshold: {}\n  wall_layers: {}\n{}{}"
+      "  dt_min: {}\n  free_surface_threshold: {}\n  wall_layers: {}\n{}"
       "  ppe:\n{}    tolerance: {}\n"
       "    max_iterations: {}\n"
       "  shifting:\n    enabled: {}\n    coefficient: {}\n"
@@ -1420,7 +1323,7 @@ std::string numerics_yaml(const NumericsSpec& n) {
           : fmt::format("  porosity_reference: {}\n",
                         name_of(porosity_reference_choices(), n.porosity_reference)),
       num(n.cfl), num(n.dt_max), num(n.dt_min), num(n.free_surface_threshold), n.wall_layers,
-      scheme, gradient, ppe_legacy, num(n.ppe.tolerance), n.ppe.max_iterations,
+      scheme, ppe, num(n.ppe.tolerance), n.ppe.max_iterations,
       bool_text(n.shifting.enabled), num(n.shifting.coefficient), num(n.damping.duration),
       num(n.damping.timescale), bool_text(n.packing.enabled), num(n.packing.tolerance),
       n.packing.max_iterations);

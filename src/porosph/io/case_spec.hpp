@@ -114,15 +114,7 @@ struct PhysicsSpec {
 
 /// numerics.ppe
 struct PpeSpec {
-  PpeOperatorKind op = PpeOperatorKind::consistent;  ///< numerics.ppe.operator
-  PpeSourceKind source = PpeSourceKind::divergence;
-  Real mixed_weight = 0.5;   ///< mixed: weight of the density-invariant part in [0, 1]
-  PpeSolverKind solver = PpeSolverKind::cg_jacobi;
-  PpeReferenceKind reference = PpeReferenceKind::none;  ///< numerics.ppe.reference
-  bool hydrostatic_split = false;  ///< numerics.ppe.hydrostatic_split
-  SplitLevelKind split_level = SplitLevelKind::initial;  ///< numerics.ppe.split_level
-  Real split_layer = 6;  ///< numerics.ppe.split_layer [particle spacings]; only with local
-  bool split_layer_given = false;
+  PpeSolverKind solver = PpeSolverKind::amg_pcg;
   Real tolerance = 1.0e-5;   ///< relative residual |b - Ax| / |b|
   int max_iterations = 5000;
   SourceRef where;  ///< the numerics.ppe map (for the checks against other sections)
@@ -161,11 +153,7 @@ struct NumericsSpec {
   Real dt_min = 1.0e-9;             ///< a step below this stops the run as unstable [s]
   Real free_surface_threshold = 0.9;///< free surface where rho* < threshold * n rho0
   int wall_layers = 3;              ///< layers of dummy wall particles in a tank wall
-  /// numerics.scheme; absent, production unless a legacy scheme key (pressure_gradient,
-  /// ppe.operator, ppe.source, ppe.mixed_weight, ppe.reference, ppe.hydrostatic_split,
-  /// ppe.split_level, ppe.split_layer) is given, which selects legacy.
-  SchemeKind scheme = SchemeKind::production;
-  PressureGradientKind pressure_gradient = PressureGradientKind::symmetric;
+  SchemeKind scheme = SchemeKind::production;  ///< numerics.scheme
   PpeSpec ppe;
   ShiftingSpec shifting;
   DampingSpec damping;

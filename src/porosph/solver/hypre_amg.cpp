@@ -323,9 +323,9 @@ struct AmgHierarchy::Impl {
   std::unique_ptr<ThreadedVCycle> cycle;
   mutable Eigen::VectorXd f_own, u_own;  ///< its right-hand side and solution
   std::vector<std::int32_t> row_of_id;  ///< particle id -> row of that matrix, -1 if none
-  int fresh_iterations = -1;  ///< iterations of the solve right after the set-up
-  int age = 0;                ///< solves with this hierarchy so far
-  bool renew = false;         ///< the next solve sets up a fresh one
+  /// BoomerAMG could not set up a hierarchy of this matrix: the solve preconditions with the
+  /// diagonal alone (no row is matched).
+  bool jacobi_only = false;
 };
 
 AmgHierarchy::AmgHierarchy() = default;
@@ -338,11 +338,6 @@ namespace {
 
 using RowMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor>;
 
-/// PCG iterations a pass of the kept-hierarchy solve may take before it gives up: with a fresh
-/// hierarchy (a few tens are normal), and with a kept one (at least this, or four times the
-/// count right after its set-up).
-constexpr int kFreshPassBudget = 200;
-constexpr int kKeptPassBudget = 50;
 
 /// Below this many rows the product runs on one thread (as parallel_cg.cpp).
 constexpr Eigen::Index kParallelRows = 16384;
@@ -359,8 +354,7 @@ void multiply(const RowMatrix& A, const Eigen::VectorXd& p, Eigen::VectorXd& q) 
 /// average) keep about 9: the kernel weight F(r) r^2 / (r^2 + eta^2) falls steeply towards 2h.
 /// PCG still multiplies by A itself; only the preconditioner sees the filtered matrix. On the
 /// 4 m x 3 m dam break (first 0.3 s) the solve phase took 7.5 s against 9.6 s unfiltered, at
-/// 17.0 iterations a step against 16.2 (decision 0012). The consistent operator's wide
-/// stencil takes a lighter filter (AmgPolicy::consistent, 0.03; 0.1 cost 7x the iterations).
+/// 17.0 iterations a step against 16.2 (decision 0012).
 RowMatrix filtered_for_amg(const RowMatrix& A, double theta) {
   const Eigen::Index n = A.rows();
   const int* outer = A.outerIndexPtr();
@@ -482,19 +476,21 @@ std::unique_ptr<AmgHierarchy::Impl> set_up(const RowMatrix& A,
   configure_amg(h->amg.s, false, policy.light_cycle);
   const HYPRE_Int err = HYPRE_BoomerAMGSetup(h->amg.s, h->pA, h->pf, h->pu);
   if (err != 0) {
-    // BoomerAMG's set-up of the filtered matrix can report an error on a matrix with no zero
-    // diagonal and no non-finite entry (once in 2,660 steps of the fine Liu dam break): the
-    // hierarchy of the matrix itself is tried then. The solve checks its true residual either
-    // way, so only the speed of that step changes.
-    char what[256] = {};
-    HYPRE_DescribeError(err, what);
+    // BoomerAMG's set-up can fail ("Error in argument 1") on a matrix with a positive diagonal
+    // and finite entries: in the fine Liu dam break near t = 1.84 s, for the filtered matrix
+    // and the matrix itself alike. The hierarchy of the matrix itself is tried, then the
+    // diagonal alone preconditions the solve. The solve checks its true residual either way,
+    // so only the speed of that step changes.
     HYPRE_ClearAllErrors();
     if (policy.filter > 0) {
       AmgPolicy unfiltered = policy;
       unfiltered.filter = 0;
       return set_up(A, row_ids, unfiltered);
     }
-    throw std::runtime_error(std::string("hypre AMG: BoomerAMGSetup failed (") + what + ")");
+    auto jacobi = std::make_unique<AmgHierarchy::Impl>();
+    jacobi->rows = static_cast<int>(A.rows());
+    jacobi->jacobi_only = true;
+    return jacobi;
   }
   if (own_cycle) take_threaded_cycle(*h);
   const std::int64_t max_id =
@@ -523,6 +519,10 @@ struct MatchedPreconditioner {
   }
 
   void apply(const Eigen::VectorXd& r, Eigen::VectorXd& z) const {
+    if (h.jacobi_only) {
+      z = dinv.cwiseProduct(r);
+      return;
+    }
     if (h.cycle) {
       h.f_own.setZero();
       const auto n = static_cast<Eigen::Index>(row.size());
@@ -622,31 +622,22 @@ AmgResult solve_boomeramg(const RowMatrix& A_in, const Eigen::VectorXd& b, Eigen
   AmgResult res;
   const double bn = b.norm();
   const Eigen::VectorXd x0 = x;
-  // At most two passes: with the kept hierarchy, then (if that did not converge) a fresh one.
-  // Each has a budget, so that a hierarchy that does not serve (or a system on which this PCG
-  // does not converge, e.g. a strongly non-symmetric one) costs little before the fallback.
-  for (int pass = 0; pass < 2; ++pass) {
-    const auto t0 = std::chrono::steady_clock::now();
-    auto& h = hier.impl_;
-    const AmgPolicy& policy = hier.policy_;
-    const bool fresh = !policy.keep || !h || h->renew || h->age >= AmgHierarchy::kMaxAge;
-    if (fresh) {
-      h.reset();  // the old hierarchy goes before the new one is built (peak memory)
-      h = set_up(A, row_ids, policy);
-      ++hier.setups_;
-    }
-    res.fresh_hierarchy = fresh;
+  const auto t0 = std::chrono::steady_clock::now();
+  // A fresh hierarchy every solve: a step then depends on its particles alone, so that a run
+  // resumed from any checkpoint repeats the straight one bit for bit (docs/decisions/0014).
+  auto& h = hier.impl_;
+  h.reset();  // the old hierarchy goes before the new one is built (peak memory)
+  h = set_up(A, row_ids, hier.policy_);
+  ++hier.setups_;
+  res.fresh_hierarchy = true;
+  {
     const MatchedPreconditioner M(*h, A, row_ids);
     res.setup_seconds += seconds_since(t0);
     const auto t1 = std::chrono::steady_clock::now();
-    const int budget = std::min(opt.max_iterations - res.iterations,
-                                !policy.keep ? opt.max_iterations
-                                : fresh      ? kFreshPassBudget
-                                      : std::max(kKeptPassBudget, 4 * h->fresh_iterations));
     int its = 0;
     // The true residual decides; a recursive one just below the tolerance is continued.
-    for (int attempt = 0; attempt < 4 && its < budget; ++attempt) {
-      const PcgOutcome o = pcg(A, b, x, opt.tolerance, budget - its, M);
+    for (int attempt = 0; attempt < 4 && its < opt.max_iterations; ++attempt) {
+      const PcgOutcome o = pcg(A, b, x, opt.tolerance, opt.max_iterations - its, M);
       its += o.iterations;
       res.residual = r_norm_of(A, b, x, false) / (bn > 0 ? bn : 1.0);
       res.converged = std::isfinite(res.residual) && x.allFinite() && res.residual <= opt.tolerance;
@@ -654,20 +645,11 @@ AmgResult solve_boomeramg(const RowMatrix& A_in, const Eigen::VectorXd& b, Eigen
     }
     res.iterations += its;
     res.solve_seconds += seconds_since(t1);
-    ++h->age;
-    if (res.converged) {
-      if (fresh) {
-        h->fresh_iterations = its;
-      } else if (its > 2 * h->fresh_iterations + 2) {
-        h->renew = true;
-      }
-      return res;
-    }
-    h->renew = true;
-    x = x0;
-    if (fresh) break;
   }
-  // Neither served: the fresh solve of hypre's PCG, with its GMRES fallback for the slightly
+  h.reset();
+  if (res.converged) return res;
+  x = x0;
+  // It did not serve: the fresh solve of hypre's PCG, with its GMRES fallback for the slightly
   // non-symmetric Shao & Lo operator, from the initial guess, with the whole budget.
   const AmgResult last = solve_boomeramg(A, b, x, opt);
   res.iterations += last.iterations;

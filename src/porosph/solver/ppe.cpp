@@ -3,29 +3,10 @@
 #include "porosph/solver/hypre_amg.hpp"
 #include "porosph/solver/parallel_cg.hpp"
 
-#include <Eigen/IterativeLinearSolvers>
 #include <algorithm>
 #include <limits>
 
 namespace porosph {
-
-namespace {
-
-template <class Solver>
-PpeResult run_solver(Solver& solver, const Eigen::SparseMatrix<double, Eigen::RowMajor>& A,
-                     const Eigen::VectorXd& rhs, Eigen::VectorXd& x, Real tol, int max_it) {
-  solver.setTolerance(tol);
-  solver.setMaxIterations(max_it);
-  solver.compute(A);
-  x = solver.solveWithGuess(rhs, x);
-  PpeResult r;
-  r.iterations = static_cast<int>(solver.iterations());
-  r.residual = solver.error();
-  r.converged = solver.info() == Eigen::Success;
-  return r;
-}
-
-}  // namespace
 
 PpeResult PpeSolver::solve(PpeSystem& sys, Eigen::VectorXd& x,
                            const std::vector<std::int64_t>* row_ids) {
@@ -58,7 +39,6 @@ PpeResult PpeSolver::solve(const Eigen::SparseMatrix<double, Eigen::RowMajor>& A
       x.setZero();
     return PpeResult{0, 0.0, true};
   }
-  using Mat = Eigen::SparseMatrix<double, Eigen::RowMajor>;
   PpeResult res;
   if (kind_ == PpeSolverKind::amg_pcg) {
     AmgOptions opt;
@@ -69,11 +49,7 @@ PpeResult PpeSolver::solve(const Eigen::SparseMatrix<double, Eigen::RowMajor>& A
     const AmgResult a =
         row_ids ? solve_boomeramg(A, rhs, x, opt, *row_ids, amg_) : solve_boomeramg(A, rhs, x, opt);
     res = PpeResult{a.iterations, a.residual, a.converged};
-  } else if (kind_ == PpeSolverKind::bicgstab_jacobi || !symmetric) {
-    Eigen::BiCGSTAB<Mat, Eigen::DiagonalPreconditioner<double>> s;
-    res = run_solver(s, A, rhs, x, tol_, max_it_);
   } else {
-    // Our own CG (Eigen's algorithm), parallel in every part of an iteration (parallel_cg.hpp).
     const CgResult c = cg_jacobi(A, rhs, x, tol_, max_it_);
     res = PpeResult{c.iterations, c.residual, c.converged};
   }

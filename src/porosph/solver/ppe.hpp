@@ -4,9 +4,9 @@
 //
 // Assembled as A p = -b with A = -L, where L is the Shao & Lo Laplacian
 // (L p)_i = sum_j c_ij (p_i - p_j), c_ij <= 0 (operators/). With equal particle masses A is
-// symmetric positive (semi-)definite, an M-matrix, and is solved with Jacobi-preconditioned CG
-// (our parallel one, parallel_cg.hpp), Eigen's BiCGSTAB or hypre's AMG, warm-started from the
-// last pressure.
+// symmetric positive (semi-)definite, an M-matrix, and is solved with hypre's AMG or
+// Jacobi-preconditioned CG (our parallel one, parallel_cg.hpp), warm-started from the last
+// pressure.
 //
 // Unknowns: fluid particles not on the free surface, and wall particles with at least one fluid
 // neighbour. Walls without fluid neighbours are left out of the system (they influence no fluid
@@ -108,24 +108,21 @@ class PpeSolver {
       : kind_(kind), tol_(tolerance), max_it_(max_iterations) {}
 
   /// Solves sys in place of x (x: warm start in, solution out, one entry per row).
-  /// row_ids: the particle id of each row; with amg_pcg the solve then follows the AMG policy
-  /// (set_amg_policy: a hierarchy kept over solves, a filtered matrix); without them hypre's
-  /// own PCG runs with a fresh hierarchy of A.
+  /// row_ids: the particle id of each row; with amg_pcg the solve then runs our PCG over a fresh
+  /// hierarchy of the filtered matrix (AmgHierarchy); without them hypre's own PCG runs with a
+  /// fresh hierarchy of A.
   PpeResult solve(PpeSystem& sys, Eigen::VectorXd& x,
                   const std::vector<std::int64_t>* row_ids = nullptr);
 
   /// Solves A x = rhs. A singular system (null space: constants) has rhs made consistent with
   /// the weights w (the left null vector, e.g. particle volumes) and the gauge min x = 0.
-  /// `symmetric` false forces BiCGSTAB. row_ids as above.
+  /// `symmetric` false: GMRES instead of PCG in hypre (amg_pcg). row_ids as above.
   PpeResult solve(const Eigen::SparseMatrix<double, Eigen::RowMajor>& A, Eigen::VectorXd& rhs,
                   bool singular, const Eigen::VectorXd* weights, bool symmetric,
                   Eigen::VectorXd& x, const std::vector<std::int64_t>* row_ids = nullptr);
 
-  /// The next solve sets up a fresh AMG hierarchy (at a checkpoint and a restart, so that a
-  /// resumed run repeats the uninterrupted one).
+  /// Drops the AMG hierarchy (none is kept between solves; the checkpoint and restart call it).
   void reset_hierarchy() { amg_.reset(); }
-  /// How the AMG hierarchy of the row-id solves is built and kept (amg_pcg).
-  void set_amg_policy(const AmgPolicy& p) { amg_.set_policy(p); }
   /// AMG set-ups and solves so far (amg_pcg; both 0 otherwise).
   [[nodiscard]] long amg_setups() const { return amg_.setups(); }
   [[nodiscard]] long amg_solves() const { return amg_.solves(); }
@@ -134,7 +131,7 @@ class PpeSolver {
   PpeSolverKind kind_;
   Real tol_;
   int max_it_;
-  AmgHierarchy amg_;  ///< kept over solves (amg_pcg with row ids)
+  AmgHierarchy amg_;  ///< the hierarchy of the solve in progress (amg_pcg with row ids)
 };
 
 }  // namespace porosph

@@ -41,6 +41,11 @@ inline Real normal_acceleration(const ProjectionInput& in, const VecD& rest_i, R
 constexpr Real kCompressionBand = 0.01;
 constexpr Real kExpansionBand = 0.005;
 constexpr Real kZoneCompressionBand = 0.15;
+/// The same with the kernel reference (numerics.porosity_reference: kernel), the kernel average
+/// of n that particles at n / dx^2 sum to across a face: there 5 %, which keeps the water around
+/// the n = 0.25 block of a current within [0.87, 1.12] n_ref rho0 (at 15 %: up to 1.22) while
+/// the still 60 m flume's n = 0.25 block stays within 1.3e-5 m/s for 20 s.
+constexpr Real kKernelZoneCompressionBand = 0.05;
 constexpr Real kDensityRelaxation = 0.1;
 /// Within two supports of a zone the excess beyond kZoneCompressionBand relaxes faster: at the
 /// clear-water fraction the face of the Liu dam with the paper's closure (three times the
@@ -54,13 +59,7 @@ constexpr Real kSurfaceFilter = 0.03;
 }  // namespace
 
 PressureProjection::PressureProjection(PpeSolverKind solver, Real tolerance, int max_iterations)
-    : solver_(solver, tolerance, max_iterations) {
-  // A fresh hierarchy every solve: a step then depends on the particles alone, so that a run
-  // resumed from any checkpoint, one written at an interrupt too, repeats the straight one bit
-  // for bit. (A kept hierarchy, dropped at each checkpoint, broke that for an interrupt: the
-  // straight run's hierarchy there was not fresh; cli_reliability's SIGINT resume differed.)
-  solver_.set_amg_policy(AmgPolicy{false, true, 0.1});
-}
+    : solver_(solver, tolerance, max_iterations) {}
 
 void PressureProjection::assemble(const ParticleStore& ps, const ProjectionInput& in) {
   const std::size_t n = ps.size();
@@ -128,10 +127,66 @@ void PressureProjection::assemble(const ParticleStore& ps, const ProjectionInput
       near_zone_[i] = near ? 1 : 0;
     });
   }
+  detached_.assign(n, 0);
+  closed_.assign(n, 0);
+  build_system(ps, in);
+  if (!singular_ && anchor_closed_components(ps, in)) build_system(ps, in);
+}
+
+bool PressureProjection::anchor_closed_components(const ParticleStore& ps,
+                                                  const ProjectionInput& in) {
+  // The components of the unknowns' graph (the matrix's pattern) that touch no free-surface
+  // particle, where another one does: water cut off from the water with the free surface, a
+  // blob beside a wall that the density test left unflagged (the wall particles fill its
+  // kernel sums) or a sealed pocket. Its rows are a pure Neumann block: singular, with a
+  // right-hand side it need not be consistent with, so PCG stagnates on it (thousands of
+  // iterations) and BoomerAMG's set-up can fail on it. Its highest particle holds a known
+  // pressure, 0, as the top of a drop: the block is then regular and the rest of it carries
+  // the hydrostatic pressure below that particle.
+  const Real g_norm = norm(in.gravity_split);
+  const VecD up = g_norm > 0 ? (-1.0 / g_norm) * in.gravity_split : VecD{};
+  const auto rows = static_cast<std::size_t>(A_.rows());
+  std::vector<std::int32_t> component(rows, -1);
+  std::vector<std::size_t> members, stack;
+  bool detached = false;
+  for (std::size_t seed = 0; seed < rows; ++seed) {
+    if (component[seed] >= 0) continue;
+    members.clear();
+    stack.assign(1, seed);
+    component[seed] = static_cast<std::int32_t>(seed);
+    bool open = false;
+    while (!stack.empty()) {
+      const std::size_t r = stack.back();
+      stack.pop_back();
+      members.push_back(r);
+      open = open || touches_surface_[r] != 0;
+      for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(A_, static_cast<Eigen::Index>(r)); it; ++it) {
+        const auto c = static_cast<std::size_t>(it.col());
+        if (component[c] >= 0) continue;
+        component[c] = static_cast<std::int32_t>(seed);
+        stack.push_back(c);
+      }
+    }
+    if (open) continue;
+    // Closed water has no pressure level to hold, and no film: its walls are not clamped
+    // (PressureProjection::correct), as in a closed tank.
+    for (const std::size_t r : members) closed_[slot_of_row_[r]] = 1;
+    std::size_t top = members.front();
+    for (const std::size_t r : members)
+      if (dot(ps.r[slot_of_row_[r]], up) > dot(ps.r[slot_of_row_[top]], up)) top = r;
+    detached_[slot_of_row_[top]] = 1;
+    surface_p_[slot_of_row_[top]] = 0.0;
+    detached = true;
+  }
+  return detached;
+}
+
+void PressureProjection::build_system(const ParticleStore& ps, const ProjectionInput& in) {
+  const std::size_t n = ps.size();
   row_of_.assign(n, -1);
   slot_of_row_.clear();
   for (std::size_t i = 0; i < n; ++i) {
-    if (ps.kind[i] != ParticleKind::fluid || ps.surface[i]) continue;
+    if (ps.kind[i] != ParticleKind::fluid || ps.surface[i] || detached_[i]) continue;
     row_of_[i] = static_cast<std::int32_t>(slot_of_row_.size());
     slot_of_row_.push_back(i);
   }
@@ -152,7 +207,8 @@ void PressureProjection::assemble(const ParticleStore& ps, const ProjectionInput
   std::copy(start.begin(), start.end(), A_.outerIndexPtr());
   rhs_.resize(n_rows);
   volume_.resize(n_rows);
-  std::vector<std::uint8_t> touches_surface(rows, 0);
+  touches_surface_.assign(rows, 0);
+  std::vector<std::uint8_t>& touches_surface = touches_surface_;
   const std::vector<Real>& s = in.drag_scale;
 
   visit_kernel(in.kernel, [&](const auto& k) {
@@ -213,11 +269,12 @@ void PressureProjection::assemble(const ParticleStore& ps, const ProjectionInput
       // only compression beyond kZoneCompressionBand counts: a zone's lattice (spacing
       // dx / sqrt(n)) and its band have summation densities of their own, which the interface
       // packing leaves a few per cent off, seen up to a support farther. With h scaling
-      // (ctx.scale) not at all there: a particle's kernel there changes with its porosity, so
-      // rho* does not follow its neighbours' spacing alone: with the relaxation, the rows below
-      // the top face of the n = 0.125 still block (StillBlock test) reached rho* = 1.5 n rho0
-      // at 12 s; without it they stay below 1.29 over 20 s. The source is n_i rho0 err / dt^2:
-      // D(n v) = n div v in a zone.
+      // (ctx.scale) only against the kernel reference: against n itself (the point reference)
+      // particles laid at n / dx^2 sum to well above n rho0 just inside a face, as the kernel is
+      // wider than the interface layer, and the relaxation drove the rows below the top face of
+      // the n = 0.125 still block (StillBlock test) to rho* = 1.5 n rho0 at 12 s; without it they
+      // stay below 1.29 over 20 s. The source is n_i rho0 err / dt^2: D(n v) = n div v in a
+      // zone.
       Real err = 0;
       if (!near_porous) {
         const Real eps = ps.rho[i] / in.rho0 - 1.0;
@@ -226,10 +283,10 @@ void PressureProjection::assemble(const ParticleStore& ps, const ProjectionInput
         } else if (eps < -kExpansionBand && !touches_surface[row]) {
           err = eps + kExpansionBand;
         }
-      } else if (in.ctx.scale == nullptr) {
+      } else if (in.ctx.scale == nullptr || in.kernel_reference) {
         const Real eps = ps.rho[i] / (ps.n_ref[i] * in.rho0) - 1.0;
-        if (eps > kZoneCompressionBand)
-          err = (kZoneDensityRelaxation / kDensityRelaxation) * (eps - kZoneCompressionBand);
+        const Real band = in.kernel_reference ? kKernelZoneCompressionBand : kZoneCompressionBand;
+        if (eps > band) err = (kZoneDensityRelaxation / kDensityRelaxation) * (eps - band);
       }
       if (err != 0.0) b -= kDensityRelaxation * ps.n[i] * in.rho0 * err / (in.dt * in.dt);
       // -V_i L_k p = -V_i b.
@@ -260,7 +317,7 @@ void PressureProjection::correct(ParticleStore& ps, const ProjectionInput& in) c
           dp = wall_mirror_jump(in, ps.normal[j], r_ij, a_n);
           // With a free surface, p_w >= 0: a wall holds no suction, where air could enter
           // (closed water has no pressure level, and no film to hold).
-          if (!singular_) dp = std::max(-p_i, dp);
+          if (!singular_ && !closed_[i]) dp = std::max(-p_i, dp);
         } else {
           dp = ps.p[j] - p_i;
         }
@@ -344,7 +401,8 @@ ProjectionResult PressureProjection::project(ParticleStore& ps, const Projection
         const Real W = k.W(r, sc);
         const Real a_n = normal_acceleration(in, rest_[i], in.drag_scale[i], ps.normal[w]);
         const Real jump = wall_mirror_jump(in, ps.normal[w], -1.0 * r_wi, a_n);
-        sum += W * (wet_[w] ? (singular_ ? ps.p[i] + jump : std::max(0.0, ps.p[i] + jump)) : 0.0);
+        const bool clamped = !singular_ && !closed_[i];
+        sum += W * (wet_[w] ? (clamped ? std::max(0.0, ps.p[i] + jump) : ps.p[i] + jump) : 0.0);
         wsum += W;
       });
       pw[w] = wsum > 0 ? sum / wsum : 0.0;

@@ -62,6 +62,9 @@ struct ProjectionInput {
   Real dx;                              ///< particle spacing [m]
   VecD gravity_split;                   ///< g_s: gravity along the non-periodic axes [m/s^2]
   const std::vector<Real>& drag_scale;  ///< s_i per slot (1 in clear water)
+  /// n_ref is the kernel average of n (numerics.porosity_reference: kernel), what particles at
+  /// the number density n / dx^2 sum to across a face also where h is scaled.
+  bool kernel_reference = false;
 };
 
 /// What the projection did.
@@ -92,6 +95,12 @@ class PressureProjection {
 
  private:
   void assemble(const ParticleStore& ps, const ProjectionInput& in);
+  /// The unknowns (fluid, not on the free surface, not detached) and the matrix of (1).
+  void build_system(const ParticleStore& ps, const ProjectionInput& in);
+  /// Where a component of the matrix's graph has a free-surface neighbour and another has none,
+  /// gives the highest particle of each such closed one a known pressure 0 (detached_); true if
+  /// any.
+  bool anchor_closed_components(const ParticleStore& ps, const ProjectionInput& in);
   void correct(ParticleStore& ps, const ProjectionInput& in) const;
 
   PpeSolver solver_;
@@ -107,6 +116,9 @@ class PressureProjection {
   std::vector<Real> surface_p_;            ///< known pressure of a free-surface slot [Pa]
   std::vector<std::uint8_t> near_zone_;    ///< a zone's particle within the slot's support
   std::vector<std::uint8_t> wet_;          ///< wall slot below the water beside it (1) or dry
+  std::vector<std::uint8_t> detached_;     ///< the anchor (p = 0) of a closed component
+  std::vector<std::uint8_t> closed_;       ///< fluid slot of a closed component (no clamp)
+  std::vector<std::uint8_t> touches_surface_;  ///< per unknown: a free-surface neighbour
 };
 
 }  // namespace porosph

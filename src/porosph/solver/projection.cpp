@@ -13,7 +13,6 @@
 #include "porosph/physics/shifting.hpp"
 #include "porosph/physics/turbulence.hpp"
 #include "porosph/physics/viscosity.hpp"
-#include "porosph/solver/reference_flow.hpp"
 #include "porosph/solver/time_step.hpp"
 
 namespace porosph {
@@ -49,17 +48,14 @@ Real divergence_at(const K& k, const PairContext& ctx, const ParticleStore& ps, 
 /// Right-hand side b_i of div(grad p / rho)_i = b_i, its density part here and its divergence
 /// part added by the assembly in its own pass over the neighbours (ppe.hpp, FusedDivergence).
 /// Fluid: the density-invariant source of Shao & Lo (2003), paper eq. 16,
-/// (n rho0 - rho*) / (n rho0 dt^2); the divergence source of Cummins & Rudman (1999),
-/// div u* / dt; or their weighted mix.
-/// Wall: div u* / dt with the wall at rest. The no-penetration jump of u* across the wall is
-/// shared by the fluid and the wall particles of each pair; without the wall half the
-/// projection would remove only half of the normal velocity (docs/decisions/0001-walls.md).
-Real ppe_density_source(const ParticleStore& ps, std::size_t i, Real dt, Real rho0,
-                        PpeSourceKind kind, Real weight) {
-  if (ps.kind[i] == ParticleKind::wall || kind == PpeSourceKind::divergence) return 0.0;
+/// (n rho0 - rho*) / (n rho0 dt^2). Wall: div u* / dt with the wall at rest. The
+/// no-penetration jump of u* across the wall is shared by the fluid and the wall particles of
+/// each pair; without the wall half the projection would remove only half of the normal
+/// velocity (docs/decisions/0001-walls.md).
+Real ppe_density_source(const ParticleStore& ps, std::size_t i, Real dt, Real rho0) {
+  if (ps.kind[i] == ParticleKind::wall) return 0.0;
   const Real rho_ref = ps.n_ref[i] * rho0;
-  const Real b_density = (rho_ref - ps.rho[i]) / (rho_ref * dt * dt);
-  return kind == PpeSourceKind::density ? b_density : weight * b_density;
+  return (rho_ref - ps.rho[i]) / (rho_ref * dt * dt);
 }
 
 /// The sane band of the summation density rho* of a fluid particle, as multiples of n rho0
@@ -69,9 +65,6 @@ Real ppe_density_source(const ParticleStore& ps, std::size_t i, Real dt, Real rh
 /// particle has lost its neighbours without being flagged (only possible when
 /// numerics.free_surface_threshold < 0.2).
 constexpr Real kDensityBandLow = 0.2;
-/// Width of the reference flow's mask outside a porous zone's interface layer, in dx
-/// (solver/reference_flow.hpp).
-constexpr Real kReferenceMaskWidth = 4.0;
 constexpr Real kDensityBandHigh = 1.5;
 
 /// "quantity (x, y)" of the first non-finite persistent field of slot i, or "".
@@ -152,8 +145,6 @@ ProjectionSolver::ProjectionSolver(SolverParams params)
       grid_(p_.periodicity, kernel_support(kernel_) * p_.max_h_scale() + skin_),
       ppe_solver_(p_.ppe_solver, p_.ppe_tolerance, p_.ppe_max_iterations),
       projection_(p_.ppe_solver, p_.ppe_tolerance, p_.ppe_max_iterations) {
-  ppe_solver_.set_amg_policy(p_.ppe_operator == PpeOperatorKind::shao_lo ? AmgPolicy::shao_lo()
-                                                                          : AmgPolicy::consistent());
 }
 
 Real ProjectionSolver::next_dt(const ParticleStore& ps) const {
@@ -203,23 +194,18 @@ void ProjectionSolver::update_eddy_viscosity(const ParticleStore& ps) {
 void ProjectionSolver::predictor(ParticleStore& ps, Real dt) {
   ScopedPhase timer(timers_, Phase::predictor);
   const PairContext ctx = pair_context(ps);
-  if (local_level()) level_.update(ps, p_.periodicity, p_.dx, p_.rho0);
   extrapolate_wall_velocity(kernel_, ctx, ps);
   accel_.assign(ps.size(), VecD{});
   const bool turbulent = p_.turbulence == TurbulenceKind::smagorinsky;
   if (turbulent) update_eddy_viscosity(ps);
-  // With the hydrostatic split, gravity along the non-periodic axes is balanced exactly by the
-  // hydrostatic pressure and leaves the momentum equation (SolverParams::split_gravity).
-  const VecD body = body_force() - p_.split_gravity();
+  const VecD body = body_force();
   visit_kernel(kernel_, [&](const auto& k) {
     for_each_particle(ps.size(), [&](std::size_t i) {
       ps.r0[i] = ps.r[i];
       ps.u0[i] = ps.u[i];
       if (ps.kind[i] != ParticleKind::fluid) return;
-      const VecD f =
-          (local_level() ? body_force() - split_gravity_at(ps.r[i]) : body) +
-          viscous_acceleration_morris1997(k, ctx, ps, i, p_.nu, p_.rho0, p_.eta2(),
-                                                       turbulent ? &nu_t_ : nullptr);
+      const VecD f = body + viscous_acceleration_morris1997(k, ctx, ps, i, p_.nu, p_.rho0,
+                                                            p_.eta2(), turbulent ? &nu_t_ : nullptr);
       accel_[i] = f;
     });
   });
@@ -259,22 +245,6 @@ void ProjectionSolver::predict_positions(ParticleStore& ps, Real dt) {
   });
   // The projection works at r*: reference density n(r*) rho0, free surface, gradient factor.
   update_porosity(ps);
-}
-
-Real ProjectionSolver::split_pressure(const VecD& r) const {
-  if (!local_level()) return p_.hydrostatic_pressure(r);
-  Real slope = 0;
-  const Real eta = level_.at(r[0], slope);
-  return -p_.rho0 * p_.split_gravity()[1] * split_depth(eta - r[1], p_.split_layer);
-}
-
-VecD ProjectionSolver::split_gravity_at(const VecD& r) const {
-  VecD g = p_.split_gravity();
-  if (!local_level()) return g;
-  Real slope = 0;
-  const Real eta = level_.at(r[0], slope);
-  g[0] -= g[1] * slope;
-  return split_weight(eta - r[1], p_.split_layer) * g;
 }
 
 void ProjectionSolver::update_porosity(ParticleStore& ps) const {
@@ -317,12 +287,10 @@ void ProjectionSolver::assemble_ppe(ParticleStore& ps, Real dt) {
       ps.p[i] = 0.0;  // the Dirichlet value
       return;
     }
-    source_[i] = ppe_density_source(ps, i, dt, p_.rho0, p_.ppe_source, p_.ppe_mixed_weight);
+    source_[i] = ppe_density_source(ps, i, dt, p_.rho0);
   });
-  // Wall rows always take the divergence source; fluid rows with the weight of their kind.
-  const FusedDivergence div{dt, p_.ppe_source == PpeSourceKind::density    ? 0.0
-                                : p_.ppe_source == PpeSourceKind::mixed ? 1.0 - p_.ppe_mixed_weight
-                                                                        : 1.0};
+  // Wall rows take the divergence source; fluid rows the density-invariant one alone.
+  const FusedDivergence div{dt, 0.0};
   assemble_ppe_system(PpeAssembly{ps, ctx, kernel_, p_.eta2(), source_, &div}, ppe_);
 }
 
@@ -351,25 +319,14 @@ void ProjectionSolver::corrector(ParticleStore& ps, Real dt) {
   ScopedPhase timer(timers_, Phase::corrector);
   const PairContext ctx = pair_context(ps);
   std::vector<VecD> grad(ps.size());
-  // The renormalisation matrix M serves the corrected gradient only.
-  const bool corrected = p_.pressure_gradient == PressureGradientKind::corrected;
   visit_kernel(kernel_, [&](const auto& k) {
     for_each_particle(ps.size(), [&](std::size_t i) {
       if (ps.kind[i] != ParticleKind::fluid) return;
       VecD g{};
-      SymMat2 M;
       const Real p_i = ps.p[i], rho_i = ps.rho[i];
       for_each_neighbor(ctx, i, [&](std::size_t j, const VecD& r_ij, Real r, Real s) {
-        const Real F = k.F(r, s);
-        if (p_.pressure_gradient != PressureGradientKind::difference) {
-          g += grad_p_symmetric_pair(ps.m[j], p_i, rho_i, ps.p[j], ps.rho[j], F, r_ij);
-          if (corrected) add_renormalisation_pair(M, ps.m[j] / ps.rho[j], F, r_ij);
-          return;
-        }
-        g += grad_p_difference_pair(ps.m[j] / ps.rho[j], p_i, ps.p[j], F, r_ij) / rho_i;
+        g += grad_p_symmetric_pair(ps.m[j], p_i, rho_i, ps.p[j], ps.rho[j], k.F(r, s), r_ij);
       });
-      // Renormalise where the matrix is well conditioned (not for near-isolated particles).
-      if (corrected && M.det() > 0.25) g = M.solve(g);
       // The sums above give grad p / (n rho0); the pore water feels grad p / rho0
       // (docs/porous.md §5): scale by n_i (exactly 1 in clear water).
       grad[i] = ps.n[i] * g;
@@ -398,116 +355,6 @@ void ProjectionSolver::advance_positions(ParticleStore& ps, Real dt) {
     p_.periodicity.wrap(ps.r[i]);
   });
   max_accel_ = max_over_fluid(ps, [&](std::size_t i) { return norm(accel_[i]); });
-}
-
-void ProjectionSolver::consistent_projection(ParticleStore& ps, Real dt, StepStats& st) {
-  const PairContext ctx = pair_context(ps);
-  Real div_weight = 1.0;
-  {
-    ScopedPhase timer(timers_, Phase::ppe_assembly);
-    // The hydrostatic split: the unknown is p' = p - p_h; the walls' hydrostatic correction
-    // keeps only the gravity left in the predictor, and the surface holds p' = -p_h.
-    ConsistentInput in{ps, ctx, kernel_, p_.rho0, body_force() - p_.split_gravity()};
-    in.drag_scale = &drag_scale_;
-    if (p_.hydrostatic_split) {
-      dirichlet_.assign(ps.size(), 0.0);
-      for_each_particle(ps.size(), [&](std::size_t i) {
-        if (ps.kind[i] == ParticleKind::fluid && ps.surface[i])
-          dirichlet_[i] = -split_pressure(ps.r[i]);
-      });
-      in.dirichlet = &dirichlet_;
-      hydrostatic_.resize(ps.size());
-      for_each_particle(ps.size(),
-                        [&](std::size_t i) { hydrostatic_[i] = split_pressure(ps.r[i]); });
-      in.hydrostatic = &hydrostatic_;
-      in.split_gravity = p_.split_gravity();
-      if (local_level()) {
-        split_gravity_.resize(ps.size());
-        for_each_particle(ps.size(), [&](std::size_t i) {
-          split_gravity_[i] = split_gravity_at(ps.r[i]);
-        });
-        in.split_gravity_field = &split_gravity_;
-      }
-    }
-    // With no free-surface particle (closed or wall-bounded periodic channel) the pressure
-    // level is free, but the symmetric gradient of a constant is not zero (G 1 != 0 wherever
-    // the lattice is not uniform: walls on dx against a porous lattice on dx / sqrt(n),
-    // disorder), so the level the singular solve picks acts as a force that the projection
-    // does not remove, and grows from step to step. Such steps use the renormalised difference
-    // gradient, exact for constants (docs/porous.md §8).
-    in.symmetric = p_.pressure_gradient == PressureGradientKind::symmetric &&
-                   st.surface_particles > 0;
-    assemble_consistent(in, csys_);
-    // Density-invariant part (Shao & Lo 2003): (n rho0 - rho*) / (n rho0 dt^2).
-    const Real w_density = p_.ppe_source == PpeSourceKind::density  ? 1.0
-                           : p_.ppe_source == PpeSourceKind::mixed ? p_.ppe_mixed_weight
-                                                                   : 0.0;
-    div_weight = 1.0 - w_density;
-    source_.assign(ps.size(), 0.0);
-    for_each_particle(ps.size(), [&](std::size_t i) {
-      if (ps.kind[i] != ParticleKind::fluid || ps.surface[i]) return;
-      const Real rho_ref = ps.n_ref[i] * p_.rho0;
-      // In the V-weighted form (D = G^T V ~ -V div) the density term enters as
-      // V_i (rho* - n rho0) / (n rho0 dt^2).
-      source_[i] = w_density * ps.m[i] / ps.rho[i] * (ps.rho[i] - rho_ref) / (rho_ref * dt * dt);
-    });
-  }
-  ScopedPhase timer(timers_, Phase::ppe_solve);
-  const bool with_reference = p_.ppe_reference == PpeReferenceKind::inflow && p_.damping_zone.enabled;
-  if (with_reference) {
-    const ReferenceFlow f{p_.damping_zone, p_.porous_zones, p_.porosity_field,
-                          kReferenceMaskWidth * p_.dx};
-    // The reference follows the current as it spins up: the profile scaled by the ratio of the
-    // fluid's mean U at the start of the step to the profile's mean over the same particles.
-    Real mu = 0, mt = 0;
-    for (std::size_t i = 0; i < ps.size(); ++i) {
-      if (ps.kind[i] != ParticleKind::fluid) continue;
-      mu += ps.m[i] * ps.u0[i][0];
-      mt += ps.m[i] * target_velocity(p_.damping_zone, ps.r0[i][1]);
-    }
-    const Real scale = mt > 0 ? std::max(0.0, mu / mt) : 0.0;
-    u_ref_.assign(ps.size(), VecD{});
-    for_each_particle(ps.size(), [&](std::size_t i) {
-      if (ps.kind[i] == ParticleKind::fluid)
-        u_ref_[i] = scale * reference_velocity(f, ps.r[i], ps.n[i]);
-    });
-  }
-  Eigen::VectorXd rhs =
-      consistent_rhs(csys_, ps, dt, div_weight, source_, with_reference ? &u_ref_ : nullptr);
-  const auto nu = static_cast<Eigen::Index>(csys_.slot_of_unknown.size());
-  ppe_x_.resize(nu);
-  Eigen::VectorXd volume(nu);
-  for (Eigen::Index k = 0; k < nu; ++k) {
-    const std::size_t i = csys_.slot_of_unknown[static_cast<std::size_t>(k)];
-    ppe_x_[k] = ps.p[i] - (p_.hydrostatic_split ? split_pressure(ps.r[i]) : 0.0);
-    volume[k] = ps.m[i] / ps.rho[i];
-  }
-  // With amg_pcg: a fresh hierarchy every step from the lightly filtered matrix
-  // (AmgPolicy::consistent; a kept one cost more iterations than it saved on this wide stencil).
-  row_ids_.resize(static_cast<std::size_t>(nu));
-  for (std::size_t k = 0; k < row_ids_.size(); ++k) row_ids_[k] = ps.id[csys_.slot_of_unknown[k]];
-  const PpeResult res =
-      ppe_solver_.solve(csys_.A, rhs, csys_.singular, nullptr, true, ppe_x_, &row_ids_);
-  st.ppe_iterations = res.iterations;
-  st.ppe_residual = res.residual;
-  st.ppe_singular = csys_.singular;
-  st.unknowns = static_cast<std::size_t>(nu);
-  if (!res.converged)
-    throw InstabilityError(
-        ppe_failure_message(res, p_, csys_.A, rhs, ppe_x_, csys_.slot_of_unknown, ps));
-  scatter_consistent_pressure(csys_, ppe_x_, ps, p_.hydrostatic_split ? &dirichlet_ : nullptr);
-  const Eigen::VectorXd grad = consistent_gradient(csys_, ppe_x_);
-  const VecD grad_ph = p_.rho0 * p_.split_gravity();
-  for_each_particle(csys_.slot_of_fluid.size(), [&](std::size_t f) {
-    const std::size_t i = csys_.slot_of_fluid[f];
-    const VecD g{{grad[static_cast<Eigen::Index>(2 * f)], grad[static_cast<Eigen::Index>(2 * f + 1)]}};
-    ps.u[i] -= (dt * drag_scale_[i]) * g;
-    ps.grad_p[i] = ps.rho[i] * g / ps.n[i] +
-                   (local_level() ? p_.rho0 * split_gravity_at(ps.r[i]) : grad_ph);
-  });
-  if (p_.hydrostatic_split)  // back to the full pressure p = p' + p_h
-    for_each_particle(ps.size(), [&](std::size_t i) { ps.p[i] += split_pressure(ps.r[i]); });
-  advance_positions(ps, dt);
 }
 
 void ProjectionSolver::diagnostics(ParticleStore& ps, StepStats& st) {
@@ -550,7 +397,7 @@ void ProjectionSolver::diagnostics(ParticleStore& ps, StepStats& st) {
 
 StepStats ProjectionSolver::step(ParticleStore& ps, Real dt_cap, Real time) {
   return p_.scheme == SchemeKind::production ? step_production(ps, dt_cap, time)
-                                             : step_legacy(ps, dt_cap, time);
+                                             : step_wu2020(ps, dt_cap, time);
 }
 
 Real ProjectionSolver::begin_step(ParticleStore& ps, Real dt_cap) {
@@ -577,7 +424,7 @@ StepStats ProjectionSolver::step_production(ParticleStore& ps, Real dt_cap, Real
     const PairContext ctx = pair_context(ps);
     const ProjectionResult res = projection_.project(
         ps, ProjectionInput{ctx, kernel_, dt, p_.rho0, p_.dx, p_.nonperiodic_gravity(),
-                            drag_scale_});
+                            drag_scale_, p_.porosity_field.kernel_reference != nullptr});
     st.ppe_iterations = res.solve.iterations;
     st.ppe_residual = res.solve.residual;
     st.ppe_singular = res.singular;
@@ -595,19 +442,15 @@ StepStats ProjectionSolver::step_production(ParticleStore& ps, Real dt_cap, Real
   return st;
 }
 
-StepStats ProjectionSolver::step_legacy(ParticleStore& ps, Real dt_cap, Real time) {
+StepStats ProjectionSolver::step_wu2020(ParticleStore& ps, Real dt_cap, Real time) {
   StepStats st;
   const Real dt = begin_step(ps, dt_cap);
   st.dt = dt;
   predict_positions(ps, dt);
   density_and_surface(ps, st);
-  if (p_.ppe_operator == PpeOperatorKind::consistent) {
-    consistent_projection(ps, dt, st);
-  } else {
-    assemble_ppe(ps, dt);
-    solve_ppe(ps, st);
-    corrector(ps, dt);
-  }
+  assemble_ppe(ps, dt);
+  solve_ppe(ps, st);
+  corrector(ps, dt);
   finish_step(ps, dt, time, st);
   return st;
 }

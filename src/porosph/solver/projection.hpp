@@ -1,10 +1,18 @@
 #pragma once
-// The projection ISPH time step of Shao & Lo (2003), the paper's scheme (METHOD.md §4):
+// The projection ISPH time step. Two schemes (numerics.scheme, core/options.hpp):
+//
+// production (docs/decisions/0010-production-scheme.md), every stage at r_n:
+//   1. predictor  v* = s (v + dt f)   (s the semi-implicit drag factor), positions kept
+//   2. density    rho* by summation; free surface where rho* < thr n rho0
+//   3. projection L_k p = rho0 L_k phi + (rho0/dt) D(n v*_rest)  (solver/pressure_projection.hpp),
+//                 v = v* - (dt s / rho0) G p
+//   4. positions  r = r_n + dt v;  particle shifting (Lind et al. 2012)
+//
+// wu2020, the paper's scheme as it states it (METHOD.md §4, Shao & Lo 2003):
 //   1. predictor  u* = u + dt (g + nu lap u - drag),  r* = r + dt u*          (eq. 13-15)
 //   2. density    rho* by summation at r*; free surface where rho* < thr n rho0
 //   3. PPE        div(grad p / rho) = (n rho0 - rho*) / (n rho0 dt^2)        (eq. 16)
 //   4. corrector  u = u* - dt grad p / rho*,  r = r_n + dt (u_n + u) / 2     (eq. 17-19)
-//   5. optional particle shifting (Lind et al. 2012)
 
 #include <Eigen/Core>
 
@@ -12,11 +20,9 @@
 #include "porosph/neighbors/cell_list.hpp"
 #include "porosph/operators/sph_operators.hpp"
 #include "porosph/particles/particle_store.hpp"
-#include "porosph/solver/consistent_projection.hpp"
 #include "porosph/solver/ppe.hpp"
 #include "porosph/solver/pressure_projection.hpp"
 #include "porosph/solver/solver_params.hpp"
-#include "porosph/solver/surface_level.hpp"
 
 namespace porosph {
 
@@ -97,15 +103,15 @@ class ProjectionSolver {
   [[nodiscard]] bool neighbors_stale(const ParticleStore& ps) const;
   /// u* = u + dt (forces), drag semi-implicit, the damping zone's relaxation; positions stay.
   void predictor(ParticleStore& ps, Real dt);
-  /// r* = r_n + dt u* (the legacy schemes evaluate the projection at r*).
+  /// r* = r_n + dt u* (wu2020 evaluates the projection at r*).
   void predict_positions(ParticleStore& ps, Real dt);
   /// The stages every scheme starts with: neighbours, dt, porosity at r_n, predictor; returns
   /// dt. Throws InstabilityError when dt falls below dt_min.
   Real begin_step(ParticleStore& ps, Real dt_cap);
   /// The production step (docs/decisions/0010): the stages at r_n.
   StepStats step_production(ParticleStore& ps, Real dt_cap, Real time);
-  /// The legacy step (numerics.scheme legacy / wu2020): the projection at r*.
-  StepStats step_legacy(ParticleStore& ps, Real dt_cap, Real time);
+  /// The paper's step (numerics.scheme wu2020): the projection at r*.
+  StepStats step_wu2020(ParticleStore& ps, Real dt_cap, Real time);
   /// The stages every scheme shares after the projection: shifting, initial damping,
   /// diagnostics and the discharge drive.
   void finish_step(ParticleStore& ps, Real dt, Real time, StepStats& st);
@@ -115,8 +121,6 @@ class ProjectionSolver {
   void assemble_ppe(ParticleStore& ps, Real dt);
   void solve_ppe(ParticleStore& ps, StepStats& st);
   void corrector(ParticleStore& ps, Real dt);
-  /// PPE and corrector with the consistent operator D G (replaces the three calls above).
-  void consistent_projection(ParticleStore& ps, Real dt, StepStats& st);
   /// Positions from the corrected velocity, r = r_n + dt (u_n + u) / 2 (paper eq. 19).
   void advance_positions(ParticleStore& ps, Real dt);
   void diagnostics(ParticleStore& ps, StepStats& st);
@@ -129,13 +133,9 @@ class ProjectionSolver {
   PpeSolver ppe_solver_;
   PressureProjection projection_;  ///< the production scheme's projection stage
   PpeSystem ppe_;
-  ConsistentSystem csys_;
   Eigen::VectorXd ppe_x_;
   std::vector<std::int64_t> row_ids_;  ///< particle id of each PPE row (AMG hierarchy reuse)
   std::vector<Real> source_;  ///< PPE right-hand side b_i per particle
-  std::vector<Real> dirichlet_;  ///< p' of the free-surface particles (hydrostatic split)
-  std::vector<Real> hydrostatic_;  ///< p_h per slot (hydrostatic split)
-  std::vector<VecD> u_ref_;   ///< reference velocity of the projection per slot (ppe.reference)
   PhaseTimers timers_;
   Real max_accel_ = 0;  ///< largest fluid acceleration of the last step, for the force limit
   DischargeDrive drive_;
@@ -153,19 +153,6 @@ class ProjectionSolver {
   /// (1 in clear water and on walls); the corrector scales the pressure acceleration by it, so
   /// that pressure and drag are implicit together (docs/porous.md §5).
   std::vector<Real> drag_scale_;
-  std::vector<VecD> split_gravity_;  ///< grad p_h / rho0 per slot (split_level local)
-  /// numerics.ppe.split_level local: the water's level of this step (from the positions at
-  /// the start of the predictor), and p_h, grad p_h / rho0 of the split from it.
-  SurfaceLevel level_;
-  [[nodiscard]] bool local_level() const {
-    return p_.hydrostatic_split && p_.split_level == SplitLevelKind::local;
-  }
-  /// p_h at r: rho0 g_s . (r - r_level) with the initial level; local: rho0 |g_s| S(eta(x) - y),
-  /// S = split_depth over the surface layer p_.split_layer (solver/surface_level.hpp).
-  [[nodiscard]] Real split_pressure(const VecD& r) const;
-  /// grad p_h / rho0 at r: g_s with the initial level; local: s(eta(x) - y) (g_s + |g_s|
-  /// eta'(x) e_x), s = split_weight = S'.
-  [[nodiscard]] VecD split_gravity_at(const VecD& r) const;
   /// ps.n and ps.zone of fluid particles from the porosity field at the current positions.
   void update_porosity(ParticleStore& ps) const;
 };

@@ -28,27 +28,8 @@ struct SolverParams {
   Real dt_max = 1.0e-3;        ///< [s]
   Real dt_min = 1.0e-9;        ///< [s]
   Real free_surface_threshold = 0.9;
-  /// numerics.scheme. Legacy here so that a SolverParams built by hand keeps the variant its
-  /// fields name; the case loader's default is production.
-  SchemeKind scheme = SchemeKind::legacy;
-  PressureGradientKind pressure_gradient = PressureGradientKind::symmetric;
-  PpeOperatorKind ppe_operator = PpeOperatorKind::consistent;
-  PpeSourceKind ppe_source = PpeSourceKind::density;
-  Real ppe_mixed_weight = 0.5;
-  PpeSolverKind ppe_solver = PpeSolverKind::cg_jacobi;
-  PpeReferenceKind ppe_reference = PpeReferenceKind::none;
-  /// numerics.ppe.hydrostatic_split: the projection solves for p' = p - p_h, p_h the
-  /// hydrostatic field of the gravity components along the non-periodic axes with its zero at
-  /// y = hydrostatic_level; those components and grad p_h cancel exactly and leave the
-  /// predictor (docs/decisions/0007-hydrostatic-split.md).
-  bool hydrostatic_split = false;
-  Real hydrostatic_level = 0.0;  ///< [m], the top of the water at t = 0 (app/simulation.cpp)
-  /// numerics.ppe.split_level: local replaces hydrostatic_level by the water's level eta(x)
-  /// of each step, so that p_h = rho0 |g| (eta(x) - y) and the predictor keeps -|g| eta'(x).
-  SplitLevelKind split_level = SplitLevelKind::initial;
-  /// numerics.ppe.split_layer * dx [m]: the depth below the local level over which the split
-  /// fades in (solver/surface_level.hpp split_depth); 0: the split reaches the level.
-  Real split_layer = 0;
+  SchemeKind scheme = SchemeKind::production;  ///< numerics.scheme
+  PpeSolverKind ppe_solver = PpeSolverKind::amg_pcg;
   Real ppe_tolerance = 1.0e-6;
   int ppe_max_iterations = 2000;
   Real damping_duration = 0.0;   ///< initial velocity damping acts while t < this [s]
@@ -60,11 +41,6 @@ struct SolverParams {
   PorosityFieldParams porosity_field;    ///< interface width and periodic axes of n(x)
   DampingZoneParams damping_zone;        ///< flow.damping_zone (disabled when absent)
 
-  /// The gravity that the hydrostatic split takes out of the predictor (zero without it): the
-  /// components along the non-periodic axes (a periodic axis cannot carry a linear pressure).
-  [[nodiscard]] VecD split_gravity() const {
-    return hydrostatic_split ? nonperiodic_gravity() : VecD{};
-  }
   /// The components of gravity along the non-periodic axes (those that a pressure field can
   /// balance: a periodic axis cannot carry a linear pressure).
   [[nodiscard]] VecD nonperiodic_gravity() const {
@@ -73,12 +49,6 @@ struct SolverParams {
       if (!periodicity.periodic[static_cast<std::size_t>(k)]) g[k] = gravity[k];
     return g;
   }
-  /// p_h(r) = rho0 g_s . (r - r_level), r_level = (0, hydrostatic_level) [Pa].
-  [[nodiscard]] Real hydrostatic_pressure(const VecD& r) const {
-    const VecD gs = split_gravity();
-    return rho0 * (gs[0] * r[0] + gs[1] * (r[1] - hydrostatic_level));
-  }
-
   /// The largest smoothing-length factor of the run: 1, or with h_scaling porosity
   /// (lowest zone porosity)^-1/2. The neighbour search reaches support times this.
   [[nodiscard]] Real max_h_scale() const {

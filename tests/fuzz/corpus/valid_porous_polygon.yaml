@@ -4,7 +4,8 @@ physics: {gravity: [0, -9.81], density: 1000, viscosity: 1.0e-6, slope: 0.01}
 numerics:
   dx: 0.02
   kernel: wendland_c2
-  ppe: {operator: shao_lo, source: mixed, mixed_weight: 0.3, solver: bicgstab_jacobi}
+  scheme: wu2020
+  ppe: {solver: cg_jacobi}
   shifting: {enabled: true}
 fluid:
   - polygon: [[0, 0], [0.3, 0], [0.3, 0.3], [0, 0.2]]

@@ -15,13 +15,16 @@ struct Periodicity {
 
   [[nodiscard]] Real length(int k) const { return hi[k] - lo[k]; }
 
-  /// Minimum-image separation a - b.
+  /// Minimum-image separation a - b, d - L nearbyint(d / L) along a periodic axis. Within half
+  /// a period nearbyint(d / L) is +-0 (d / L rounds to at most 0.5, which rounds to even), and
+  /// d - L (+-0) is d + 0.0 (d itself, -0 made +0): that branch skips the division and the
+  /// libm call and gives the same bits.
   [[nodiscard]] VecD delta(const VecD& a, const VecD& b) const {
     VecD d = a - b;
     for (int k = 0; k < kDim; ++k) {
       if (periodic[static_cast<std::size_t>(k)]) {
         const Real L = length(k);
-        d[k] -= L * std::nearbyint(d[k] / L);
+        d[k] = std::abs(d[k]) < 0.5 * L ? d[k] + 0.0 : d[k] - L * std::nearbyint(d[k] / L);
       }
     }
     return d;

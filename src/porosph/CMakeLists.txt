@@ -3,7 +3,7 @@ porosph_module(core SOURCES core/log.cpp DEPS fmt::fmt)
 porosph_module(particles SOURCES particles/particle_store.cpp DEPS porosph_core)
 porosph_module(kernels SOURCES kernels/kernel.cpp DEPS porosph_core)
 porosph_module(neighbors SOURCES neighbors/cell_list.cpp DEPS porosph_particles OpenMP::OpenMP_CXX)
-porosph_module(operators SOURCES operators/sph_operators.cpp
+porosph_module(operators SOURCES operators/sph_operators.cpp operators/pair_list.cpp
                DEPS porosph_neighbors porosph_kernels)
 porosph_module(physics SOURCES physics/viscosity.cpp physics/shifting.cpp physics/porous.cpp
                        physics/damping_zone.cpp physics/packing.cpp physics/porosity_reference.cpp

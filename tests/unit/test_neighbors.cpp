@@ -1,11 +1,13 @@
 // Neighbour-search tests: the cell-linked list against the brute-force O(N^2) pair list, with and
-// without periodic wrap; Periodicity's minimum image and wrap; CellGrid's checks; the cell order.
+// without periodic wrap; Periodicity's minimum image and wrap; CellGrid's checks; the cell order;
+// the per-stage pair list against the brute-force pairs within each pair's support.
 
 #include <gtest/gtest.h>
 #include <omp.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numeric>
 #include <random>
 #include <string>
@@ -13,6 +15,7 @@
 
 #include "porosph/core/error.hpp"
 #include "porosph/neighbors/cell_list.hpp"
+#include "porosph/operators/sph_operators.hpp"
 
 namespace porosph {
 namespace {
@@ -168,6 +171,157 @@ TEST(NeighborList, FindsPairAcrossSeamAtMinimumImageDistance) {
   EXPECT_NEAR(d[0], 0.03, 1e-12);
   EXPECT_NEAR(d[1], 0.04, 1e-12);
   EXPECT_NEAR(norm(d), 0.05, 1e-12);
+}
+
+/// What for_each_neighbor hands one pair.
+struct PairSeen {
+  std::size_t j;
+  VecD r_ij;
+  Real r, s;
+};
+
+std::vector<PairSeen> pairs_seen(const PairContext& ctx, std::size_t i) {
+  std::vector<PairSeen> out;
+  for_each_neighbor(ctx, i, [&](std::size_t j, const VecD& r_ij, Real r, Real s) {
+    out.push_back({j, r_ij, r, s});
+  });
+  return out;
+}
+
+/// The same bits: the pair list is a cache of the skin list's numbers, and the runs' bitwise
+/// reproducibility rests on it returning them unchanged (a tolerance would hide a reordering
+/// of the pair sums).
+bool same_bits(const std::vector<PairSeen>& a, const std::vector<PairSeen>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    if (a[k].j != b[k].j || std::memcmp(&a[k].r_ij, &b[k].r_ij, sizeof(VecD)) != 0 ||
+        std::memcmp(&a[k].r, &b[k].r, sizeof(Real)) != 0 ||
+        std::memcmp(&a[k].s, &b[k].s, sizeof(Real)) != 0)
+      return false;
+  }
+  return true;
+}
+
+struct PairListCase {
+  std::string name;
+  bool px, py;
+  bool h_scaling;  // s_i in [1, 1.5] (numerics.h_scaling), else s = 1
+};
+
+class PairListTest : public ::testing::TestWithParam<PairListCase> {};
+
+// The pairs of each particle are exactly those of the O(N^2) search within the pair's support
+// s_ij * support, and for_each_neighbor hands them in the skin list's order with its numbers,
+// on any thread count, also after a rebuild that had to grow the storage.
+TEST_P(PairListTest, EqualsBruteForceWithinEachPairsSupport) {
+  const PairListCase& c = GetParam();
+  const Periodicity per = box(c.px, c.py);
+  const Real support = 0.1, max_scale = c.h_scaling ? 1.5 : 1.0;
+  const Real radius = support * max_scale + 0.025;  // the skin
+  std::vector<VecD> r = particles(per, radius, 2000);
+  std::vector<Real> scale(r.size(), 1.0);
+  std::mt19937_64 rng(99);
+  std::uniform_real_distribution<Real> us(1.0, max_scale);
+  for (Real& s : scale) s = us(rng);
+  const CellGrid grid(per, radius);
+  const int threads_before = omp_get_max_threads();
+  PairList list;
+  for (const Real squeeze : {1.0, 0.4}) {
+    for (VecD& x : r) x = per.lo + squeeze * (x - per.lo);
+    NeighborList nl;
+    nl.build(grid, per, r, radius);
+    PairContext skin{nl, per, r, support};
+    if (c.h_scaling) skin.scale = &scale;
+    for (const int nt : {1, 2, 3}) {
+      omp_set_num_threads(nt);
+      list.build(skin);
+      omp_set_num_threads(threads_before);
+      ASSERT_TRUE(list.serves(r));
+      PairContext cached = skin;
+      cached.pairs = &list;
+      std::size_t pairs = 0;
+      for (std::size_t i = 0; i < r.size(); ++i) {
+        const std::vector<PairSeen> got = pairs_seen(cached, i);
+        ASSERT_TRUE(same_bits(got, pairs_seen(skin, i)))
+            << "particle " << i << ", " << nt << " threads, squeeze " << squeeze;
+        std::vector<std::size_t> expected;
+        for (std::size_t j = 0; j < r.size(); ++j) {
+          const Real s_ij = 0.5 * (skin.s(i) + skin.s(j));
+          if (j != i && norm(per.delta(r[i], r[j])) < s_ij * support) expected.push_back(j);
+        }
+        std::vector<std::size_t> js;
+        for (const PairSeen& p : got) {
+          js.push_back(p.j);
+          EXPECT_NEAR(p.r, norm(per.delta(r[i], r[p.j])), 1e-14);
+          EXPECT_NEAR(p.s, 0.5 * (skin.s(i) + skin.s(p.j)), 1e-15);
+        }
+        std::sort(js.begin(), js.end());
+        ASSERT_EQ(js, expected) << "particle " << i;
+        pairs += expected.size();
+      }
+      EXPECT_EQ(list.total_pairs(), pairs);
+      EXPECT_GT(pairs, 5 * r.size());
+      list.release(skin);
+      EXPECT_FALSE(list.serves(r));
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Wraps, PairListTest,
+    ::testing::Values(PairListCase{"open", false, false, false},
+                      PairListCase{"periodic_x", true, false, false},
+                      PairListCase{"periodic_xy", true, true, false},
+                      PairListCase{"periodic_x_h_scaling", true, false, true},
+                      PairListCase{"open_h_scaling", false, false, true}),
+    [](const auto& param_info) { return param_info.param.name; });
+
+// A stage that moves a particle (or changes an h-scale factor) while the list is live is caught
+// when the list is released, not left to feed the next loop stale pairs.
+TEST(PairList, ReleaseThrowsWhenPositionsOrScalesMovedWhileLive) {
+  const Periodicity per = box(true, false);
+  const Real support = 0.1;
+  std::vector<VecD> r = particles(per, support, 500);
+  std::vector<Real> scale(r.size(), 1.0);
+  const CellGrid grid(per, 1.5 * support);
+  NeighborList nl;
+  nl.build(grid, per, r, 1.5 * support);
+  PairContext skin{nl, per, r, support};
+  skin.scale = &scale;
+  PairList list;
+  list.build(skin);
+  list.release(skin);  // nothing moved
+  list.build(skin);
+  r[17][0] = std::nextafter(r[17][0], per.hi[0]);
+  EXPECT_THROW(list.release(skin), Error);
+  EXPECT_FALSE(list.serves(r));
+  list.build(skin);
+  scale[3] = 1.25;
+  EXPECT_THROW(list.release(skin), Error);
+  list.release(skin);  // a list no longer live releases without a check
+}
+
+// Between steps the list is dormant: it serves no context, and comes back only to the very
+// positions and h-scale factors it was built at.
+TEST(PairList, ResumesOnlyWhereNothingChangedWhileDormant) {
+  const Periodicity per = box(true, false);
+  const Real support = 0.1;
+  std::vector<VecD> r = particles(per, support, 500);
+  const CellGrid grid(per, support);
+  NeighborList nl;
+  nl.build(grid, per, r, support);
+  const PairContext skin{nl, per, r, support};
+  PairList list;
+  list.build(skin);
+  list.suspend(skin);
+  EXPECT_FALSE(list.serves(r));
+  EXPECT_TRUE(list.resume(skin));
+  EXPECT_TRUE(list.serves(r));
+  list.suspend(skin);
+  r[0][1] += 1e-9;
+  EXPECT_FALSE(list.resume(skin));
+  EXPECT_FALSE(list.serves(r));
+  EXPECT_FALSE(list.resume(skin));  // discarded, not dormant any more
 }
 
 TEST(Periodicity, DeltaIsMinimumImage) {

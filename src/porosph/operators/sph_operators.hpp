@@ -12,6 +12,7 @@
 
 #include "porosph/kernels/kernel.hpp"
 #include "porosph/neighbors/cell_list.hpp"
+#include "porosph/operators/pair_list.hpp"
 
 namespace porosph {
 
@@ -32,6 +33,10 @@ struct PairContext {
   /// s_i = n_i^-1/2, so that h / spacing is the same inside a porous zone as in clear water);
   /// null: s = 1 everywhere. A pair uses s_ij = (s_i + s_j) / 2, support s_ij * support.
   const std::vector<Real>* scale = nullptr;
+  /// The pairs within support at r, listed once (operators/pair_list.hpp); null: each loop
+  /// measures the skin list's candidates itself. Whoever attaches it vouches that it was built
+  /// from this context's neighbour list, positions and scale.
+  const PairList* pairs = nullptr;
 
   [[nodiscard]] Real s(std::size_t i) const { return scale ? (*scale)[i] : 1.0; }
   [[nodiscard]] Real pair_s(std::size_t i, std::size_t j) const {
@@ -43,9 +48,31 @@ struct PairContext {
 /// neighbour j != i within the pair's kernel support. The list may have been built with a
 /// larger radius (a skin); pairs are re-measured at the current positions. Kernel values of a
 /// pair are k.W(r, s_ij) and k.F(r, s_ij) (exactly k.W(r), k.F(r) without h scaling).
+/// With ctx.pairs the same pairs come in the same order with the same numbers, read back.
 template <class Fn>
 inline void for_each_neighbor(const PairContext& ctx, std::size_t i, Fn&& fn) {
   constexpr bool with_s = std::is_invocable_v<Fn&, std::size_t, const VecD&, Real, Real>;
+  if (ctx.pairs != nullptr) {
+    const PairList::Row row = ctx.pairs->row(i);
+    if (row.s == nullptr) {
+      for (std::size_t k = 0; k < row.count; ++k) {
+        const auto j = static_cast<std::size_t>(row.j[k]);
+        if constexpr (with_s)
+          fn(j, row.r_ij[k], row.r[k], Real{1.0});
+        else
+          fn(j, row.r_ij[k], row.r[k]);
+      }
+    } else {
+      for (std::size_t k = 0; k < row.count; ++k) {
+        const auto j = static_cast<std::size_t>(row.j[k]);
+        if constexpr (with_s)
+          fn(j, row.r_ij[k], row.r[k], row.s[k]);
+        else
+          fn(j, row.r_ij[k], row.r[k]);
+      }
+    }
+    return;
+  }
   const Real s2 = ctx.support * ctx.support;
   if (ctx.scale == nullptr) {
     for (const std::int32_t js : ctx.nl.of(i)) {

@@ -163,7 +163,19 @@ Real ProjectionSolver::next_dt(const ParticleStore& ps) const {
                           f_max);
 }
 
+void ProjectionSolver::build_pairs(const ParticleStore& ps) {
+  ScopedPhase timer(timers_, Phase::neighbors);
+  pairs_.build(skin_context(ps));
+}
+
+void ProjectionSolver::resume_or_build_pairs(const ParticleStore& ps) {
+  if (!pairs_.resume(skin_context(ps))) build_pairs(ps);
+}
+
+void ProjectionSolver::release_pairs(const ParticleStore& ps) { pairs_.release(skin_context(ps)); }
+
 void ProjectionSolver::rebuild_neighbors(ParticleStore& ps) {
+  release_pairs(ps);
   ScopedPhase timer(timers_, Phase::neighbors);
   ps.permute(cell_sorted_order(grid_, ps.r));
   nl_.build(grid_, p_.periodicity, ps.r, list_radius());
@@ -171,6 +183,7 @@ void ProjectionSolver::rebuild_neighbors(ParticleStore& ps) {
 }
 
 void ProjectionSolver::refresh_neighbors(const ParticleStore& ps) {
+  release_pairs(ps);
   nl_.build(grid_, p_.periodicity, ps.r, list_radius());
   r_at_build_ = ps.r;
 }
@@ -252,6 +265,7 @@ void ProjectionSolver::predictor(ParticleStore& ps, Real dt) {
 }
 
 void ProjectionSolver::predict_positions(ParticleStore& ps, Real dt) {
+  release_pairs(ps);
   for_each_particle(ps.size(), [&](std::size_t i) {
     if (ps.kind[i] != ParticleKind::fluid) return;
     ps.r[i] = ps.r0[i] + dt * ps.u[i];
@@ -391,6 +405,7 @@ void ProjectionSolver::advance_positions(ParticleStore& ps, Real dt) {
   // force is the explicit Taylor step, whose standing wave grows 6-8 % a period at dt = 0.004 s
   // (docs/decisions/0010).
   const Real w0 = p_.scheme == SchemeKind::production ? 0.0 : 0.5;
+  release_pairs(ps);
   for_each_particle(ps.size(), [&](std::size_t i) {
     if (ps.kind[i] != ParticleKind::fluid) return;
     accel_[i] = (ps.u[i] - ps.u0[i]) / dt;
@@ -512,6 +527,8 @@ void ProjectionSolver::consistent_projection(ParticleStore& ps, Real dt, StepSta
 
 void ProjectionSolver::diagnostics(ParticleStore& ps, StepStats& st) {
   ensure_neighbors_current(ps);
+  // The positions are those of the next step's start: its stages at r_n take the list back.
+  build_pairs(ps);
   const PairContext ctx = pair_context(ps);
   visit_kernel(kernel_, [&](const auto& k) {
     for_each_particle(ps.size(), [&](std::size_t i) {
@@ -549,8 +566,13 @@ void ProjectionSolver::diagnostics(ParticleStore& ps, StepStats& st) {
 }
 
 StepStats ProjectionSolver::step(ParticleStore& ps, Real dt_cap, Real time) {
-  return p_.scheme == SchemeKind::production ? step_production(ps, dt_cap, time)
-                                             : step_legacy(ps, dt_cap, time);
+  try {
+    return p_.scheme == SchemeKind::production ? step_production(ps, dt_cap, time)
+                                               : step_legacy(ps, dt_cap, time);
+  } catch (...) {
+    pairs_.drop();  // a step that failed midway leaves no list live for whoever goes on
+    throw;
+  }
 }
 
 Real ProjectionSolver::begin_step(ParticleStore& ps, Real dt_cap) {
@@ -563,6 +585,8 @@ Real ProjectionSolver::begin_step(ParticleStore& ps, Real dt_cap) {
     throw InstabilityError(dt_limit_message(ps, p_, max_accel_, dt_stable));
   const Real dt = step_towards(dt_stable, dt_cap);
   update_porosity(ps);  // n(r_n) for the drag of the predictor
+  // Positions, neighbour list and porosities stay as they are now until the positions move.
+  resume_or_build_pairs(ps);
   predictor(ps, dt);
   return dt;
 }
@@ -633,6 +657,7 @@ void ProjectionSolver::finish_step(ParticleStore& ps, Real dt, Real time, StepSt
       drive_.update(p_.damping_zone, st.inflow.u_mean, u_channel, dt);
     }
   }
+  pairs_.suspend(skin_context(ps));
 }
 
 }  // namespace porosph

@@ -67,6 +67,7 @@ class ProjectionSolver {
   void reset_solver_state() {
     ppe_solver_.reset_hierarchy();
     projection_.reset();
+    pairs_.drop();
     rebuild_due_ = true;
   }
   [[nodiscard]] const PpeSolver& ppe_solver() const { return ppe_solver_; }
@@ -74,14 +75,11 @@ class ProjectionSolver {
   /// Neighbour list at the current positions (rebuilt; no reordering). For diagnostics, probes.
   void refresh_neighbors(const ParticleStore& ps);
   /// With numerics.h_scaling the factors s_i = n_i^-1/2 are refreshed from ps.n here, so a
-  /// context always matches the store's current order and porosities.
+  /// context always matches the store's current order and porosities. Within a stage of fixed
+  /// positions the context carries the stage's pair list (pairs_).
   [[nodiscard]] PairContext pair_context(const ParticleStore& ps) const {
-    PairContext ctx{nl_, p_.periodicity, ps.r, kernel_support(kernel_)};
-    if (p_.h_scaling == HScalingKind::porosity) {
-      h_scale_.resize(ps.size());
-      for_each_particle(ps.size(), [&](std::size_t i) { h_scale_[i] = 1.0 / std::sqrt(ps.n[i]); });
-      ctx.scale = &h_scale_;
-    }
+    PairContext ctx = skin_context(ps);
+    if (pairs_.serves(ps.r)) ctx.pairs = &pairs_;
     return ctx;
   }
   /// Radius of the neighbour list: the largest pair support plus the skin.
@@ -90,6 +88,24 @@ class ProjectionSolver {
   }
 
  private:
+  /// A context on the skin list (no pair list), s_i refreshed as in pair_context().
+  [[nodiscard]] PairContext skin_context(const ParticleStore& ps) const {
+    PairContext ctx{nl_, p_.periodicity, ps.r, kernel_support(kernel_)};
+    if (p_.h_scaling == HScalingKind::porosity) {
+      h_scale_.resize(ps.size());
+      for_each_particle(ps.size(), [&](std::size_t i) { h_scale_[i] = 1.0 / std::sqrt(ps.n[i]); });
+      ctx.scale = &h_scale_;
+    }
+    return ctx;
+  }
+  /// Lists the pairs at the current positions for the loops of a stage that does not move
+  /// particles (pairs_); every change of positions or neighbour list releases it first
+  /// (release_pairs).
+  void build_pairs(const ParticleStore& ps);
+  /// The pairs at r_n: the last step's list if it still matches, else a new one.
+  void resume_or_build_pairs(const ParticleStore& ps);
+  /// Ends the pair list's life, checking that the stage left positions and s_i as they were.
+  void release_pairs(const ParticleStore& ps);
   void rebuild_neighbors(ParticleStore& ps);
   /// The list is built with a skin; rebuilds it if a particle moved more than half the skin.
   void ensure_neighbors_current(const ParticleStore& ps);
@@ -146,6 +162,11 @@ class ProjectionSolver {
   Real max_nu_t_ = 0;             ///< largest nu_t of the last step, for the viscous dt limit
   mutable std::vector<Real> h_scale_;  ///< s_i of numerics.h_scaling (pair_context)
   std::vector<VecD> r_at_build_;  ///< positions at the last neighbour-list build
+  /// The pairs within support at the current positions, for the loops of a stage of fixed
+  /// positions: built for the diagnostics at the end of a step, dormant between steps, taken
+  /// back by the next step's stages at r_n where nothing it was built from has changed (no
+  /// neighbour-list rebuild, the same s_i), live until the positions move (advance_positions).
+  PairList pairs_;
   /// The next step re-sorts the store and rebuilds the list whether or not a particle moved
   /// half the skin (the first step, and after reset_solver_state()).
   bool rebuild_due_ = true;

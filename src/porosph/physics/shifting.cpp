@@ -64,24 +64,33 @@ VecD taylor_velocity_correction(const K& k, const PairContext& ctx, const Partic
 
 }  // namespace
 
-Real apply_shifting_lind2012(const Kernel& kernel, const PairContext& ctx, ParticleStore& ps,
-                             const ShiftingParams& sp) {
+Shift shifting_lind2012(const Kernel& kernel, const PairContext& ctx, const ParticleStore& ps,
+                        const ShiftingParams& sp) {
   return visit_kernel(kernel, [&](const auto& k) {
     ShiftField f = compute_shifts(k, ctx, ps, sp);
     std::vector<VecD> du(ps.size());
     for_each_particle(ps.size(), [&](std::size_t i) {
       if (norm2(f.dr[i]) > 0) du[i] = taylor_velocity_correction(k, ctx, ps, i, f.dr[i]);
     });
-    Real max_shift = 0;
-    for (std::size_t i = 0; i < ps.size(); ++i) {
-      if (ps.kind[i] != ParticleKind::fluid) continue;
-      ps.r[i] += f.dr[i];
-      ps.u[i] += du[i];
-      ctx.per.wrap(ps.r[i]);
-      max_shift = std::max(max_shift, norm(f.dr[i]));
-    }
-    return max_shift;
+    return Shift{std::move(f.dr), std::move(du)};
   });
+}
+
+Real apply_shift(const Shift& shift, const Periodicity& per, ParticleStore& ps) {
+  Real max_shift = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.kind[i] != ParticleKind::fluid) continue;
+    ps.r[i] += shift.dr[i];
+    ps.u[i] += shift.du[i];
+    per.wrap(ps.r[i]);
+    max_shift = std::max(max_shift, norm(shift.dr[i]));
+  }
+  return max_shift;
+}
+
+Real apply_shifting_lind2012(const Kernel& kernel, const PairContext& ctx, ParticleStore& ps,
+                             const ShiftingParams& sp) {
+  return apply_shift(shifting_lind2012(kernel, ctx, ps, sp), ctx.per, ps);
 }
 
 }  // namespace porosph

@@ -23,8 +23,23 @@ struct ShiftingParams {
   Real rho0;          ///< reference density [kg/m^3]
 };
 
-/// Shifts fluid particles in place (positions and velocities); V_j = m_j / (n_j rho0).
+/// One shifting step measured at the current positions, per slot (0 where not shifted).
+struct Shift {
+  std::vector<VecD> dr;  ///< displacement [m]
+  std::vector<VecD> du;  ///< Taylor correction of the velocity to the shifted position [m/s]
+};
+
+/// The shift of every fluid particle, V_j = m_j / (n_j rho0); moves nothing, so that all its
+/// pair loops run at the positions of ctx.
+Shift shifting_lind2012(const Kernel& kernel, const PairContext& ctx, const ParticleStore& ps,
+                        const ShiftingParams& params);
+
+/// Moves the fluid particles by the shift (positions wrapped, velocities corrected).
 /// Returns the largest shift [m].
+Real apply_shift(const Shift& shift, const Periodicity& per, ParticleStore& ps);
+
+/// Shifts fluid particles in place (positions and velocities): shifting_lind2012, then
+/// apply_shift. Returns the largest shift [m].
 Real apply_shifting_lind2012(const Kernel& kernel, const PairContext& ctx, ParticleStore& ps,
                              const ShiftingParams& params);
 

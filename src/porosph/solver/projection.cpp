@@ -641,7 +641,12 @@ void ProjectionSolver::finish_step(ParticleStore& ps, Real dt, Real time, StepSt
     ensure_neighbors_current(ps);
     const Real u_max = max_over_fluid(ps, [&](std::size_t i) { return norm(ps.u[i]); });
     const ShiftingParams sp{p_.dx, p_.shifting_coefficient * p_.h * u_max * dt, 0.2, p_.rho0};
-    st.max_shift = apply_shifting_lind2012(kernel_, pair_context(ps), ps, sp);
+    // The shift's two pair loops run at r_{n+1} on a list of their own, released before
+    // the particles move.
+    build_pairs(ps);
+    const Shift shift = shifting_lind2012(kernel_, pair_context(ps), ps, sp);
+    release_pairs(ps);
+    st.max_shift = apply_shift(shift, p_.periodicity, ps);
   }
   if (time < p_.damping_duration) {
     const Real factor = std::exp(-dt / p_.damping_timescale);

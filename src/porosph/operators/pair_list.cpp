@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <type_traits>
 
@@ -69,21 +70,45 @@ void PairList::build(const PairContext& ctx) {
       for (std::size_t i = lo; i < hi; ++i) candidates += ctx.nl.of(i).size();
       g.reserve(candidates * 2 / 3 + 1024, scaled);
     }
+    const Real s2 = ctx.support * ctx.support;
     for (std::size_t i = lo; i < hi; ++i) {
-      g.reserve(g.used + ctx.nl.of(i).size(), scaled);
+      const auto candidates = ctx.nl.of(i);
+      g.reserve(g.used + candidates.size(), scaled);
       std::int32_t* j_out = g.j.get();
       VecD* r_ij_out = g.r_ij.get();
       Real* r_out = g.r.get();
       Real* s_out = g.s.get();
       const std::size_t start = g.used;
       std::size_t k = start;
-      for_each_neighbor(ctx, i, [&](std::size_t j, const VecD& r_ij, Real r, Real s) {
-        j_out[k] = static_cast<std::int32_t>(j);
-        r_ij_out[k] = r_ij;
-        r_out[k] = r;
-        if (scaled) s_out[k] = s;
-        ++k;
-      });
+      // for_each_neighbor's test on the skin list, written without a branch (about a third of
+      // the candidates fail it, unpredictably): every candidate is written and kept by
+      // advancing the end. r holds r^2 until the square roots of the kept pairs below.
+      const VecD r_i = ctx.r[i];
+      if (!scaled) {
+        for (const std::int32_t js : candidates) {
+          const VecD r_ij = ctx.per.delta(r_i, ctx.r[static_cast<std::size_t>(js)]);
+          const Real r2 = norm2(r_ij);
+          j_out[k] = js;
+          r_ij_out[k] = r_ij;
+          r_out[k] = r2;
+          k += static_cast<std::size_t>(!(r2 >= s2));
+        }
+      } else {
+        const std::vector<Real>& sc = *ctx.scale;
+        const Real s_i = sc[i];
+        for (const std::int32_t js : candidates) {
+          const auto j = static_cast<std::size_t>(js);
+          const VecD r_ij = ctx.per.delta(r_i, ctx.r[j]);
+          const Real r2 = norm2(r_ij);
+          const Real s_ij = 0.5 * (s_i + sc[j]);
+          j_out[k] = js;
+          r_ij_out[k] = r_ij;
+          r_out[k] = r2;
+          s_out[k] = s_ij;
+          k += static_cast<std::size_t>(!(r2 >= s2 * s_ij * s_ij));
+        }
+      }
+      for (std::size_t m = start; m < k; ++m) r_out[m] = std::sqrt(r_out[m]);
       g.used = k;
       rows_[i] = RowSpan{static_cast<std::uint32_t>(t), static_cast<std::uint32_t>(k - start),
                          start};

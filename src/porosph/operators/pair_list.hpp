@@ -3,8 +3,10 @@
 // hands each pair (j, r_ij, |r_ij|, s_ij) computed once. The skin list of NeighborList holds
 // about 1.6 times as many candidates in clear water (more with numerics.h_scaling) and every
 // pair loop over it re-measures each candidate (minimum image, r^2, s_ij); within one stage of
-// fixed positions a dozen loops repeat the same work. Built by for_each_neighbor itself, so
-// the pairs, their order and their numbers are bit for bit the ones the skin list gives.
+// fixed positions a dozen loops repeat the same work. Built by the same arithmetic as
+// for_each_neighbor's walk of the skin list (a branch-free copy of it), so the pairs, their
+// order and their numbers are bit for bit the ones the skin list gives (test_neighbors checks
+// the bits).
 //
 // Validity is the owner's to keep: the list is right only while the positions, the neighbour
 // list and the h-scale factors it was built from stay as they were. release() checks the

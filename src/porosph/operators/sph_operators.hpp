@@ -73,6 +73,7 @@ inline void for_each_neighbor(const PairContext& ctx, std::size_t i, Fn&& fn) {
     }
     return;
   }
+  // PairList::build repeats this test and arithmetic without the branch: change both together.
   const Real s2 = ctx.support * ctx.support;
   if (ctx.scale == nullptr) {
     for (const std::int32_t js : ctx.nl.of(i)) {

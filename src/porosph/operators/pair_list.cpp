@@ -62,13 +62,14 @@ void PairList::build(const PairContext& ctx) {
     Segment& g = segments_[t];
     g.used = 0;
     if (!scaled) g.s.reset();
-    // Room for two thirds of the skin list's candidates (the pairs within support are 1 / 1.56
-    // of them in clear water, fewer with h scaling), grown by a quarter when short: a block
-    // sized to every candidate would hold a third more than the pairs for good.
+    // Room for half the skin list's candidates at first (the pairs within support are 1 / 1.56
+    // of them in clear water, fewer at a surface or wall and with h scaling), grown by a
+    // quarter when short, so that the storage kept from build to build ends within a quarter
+    // of the pairs; a block sized to every candidate would hold half as much again for good.
     if (g.capacity == 0) {
       std::size_t candidates = 0;
       for (std::size_t i = lo; i < hi; ++i) candidates += ctx.nl.of(i).size();
-      g.reserve(candidates * 2 / 3 + 1024, scaled);
+      g.reserve(candidates / 2 + 1024, scaled);
     }
     const Real s2 = ctx.support * ctx.support;
     for (std::size_t i = lo; i < hi; ++i) {

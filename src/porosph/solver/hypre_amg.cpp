@@ -338,6 +338,11 @@ namespace {
 
 using RowMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor>;
 
+/// PCG iterations the row-id solve may take before hypre's own solve takes over (about ten are
+/// normal): in the fine Liu dam break one step's PCG over the filtered matrix's hierarchy
+/// stagnated for 5,000 iterations where hypre's PCG over the matrix's own took 7.
+constexpr int kRowIdPassBudget = 200;
+
 
 /// Below this many rows the product runs on one thread (as parallel_cg.cpp).
 constexpr Eigen::Index kParallelRows = 16384;
@@ -635,9 +640,10 @@ AmgResult solve_boomeramg(const RowMatrix& A_in, const Eigen::VectorXd& b, Eigen
     res.setup_seconds += seconds_since(t0);
     const auto t1 = std::chrono::steady_clock::now();
     int its = 0;
+    const int budget = std::min(opt.max_iterations, kRowIdPassBudget);
     // The true residual decides; a recursive one just below the tolerance is continued.
-    for (int attempt = 0; attempt < 4 && its < opt.max_iterations; ++attempt) {
-      const PcgOutcome o = pcg(A, b, x, opt.tolerance, opt.max_iterations - its, M);
+    for (int attempt = 0; attempt < 4 && its < budget; ++attempt) {
+      const PcgOutcome o = pcg(A, b, x, opt.tolerance, budget - its, M);
       its += o.iterations;
       res.residual = r_norm_of(A, b, x, false) / (bn > 0 ? bn : 1.0);
       res.converged = std::isfinite(res.residual) && x.allFinite() && res.residual <= opt.tolerance;

@@ -65,8 +65,9 @@ set_tests_properties(post_standing_wave PROPERTIES LABELS unit)
 add_test(NAME shipped_cases
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/python/test_shipped_cases.py
                  $<TARGET_FILE:porosph> ${PROJECT_SOURCE_DIR}/cases)
+# post_flume_run and post_flume_paper run flume cases on the production scheme's AMG (MPI).
 set_tests_properties(post_flume post_flume_run post_flume_paper shipped_cases PROPERTIES LABELS unit
-                     ENVIRONMENT OMP_NUM_THREADS=1)
+                     ENVIRONMENT "${POROSPH_BINARY_TEST_ENV}")
 # The fuzz corpus (tests/fuzz/corpus: seeds and every input a fuzz run found failing) replayed
 # through the fuzz harness's contract, with GCC (tests/fuzz/replay_main.cpp).
 add_executable(fuzz_corpus_replay fuzz/fuzz_case_loader.cpp fuzz/replay_main.cpp)

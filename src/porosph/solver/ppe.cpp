@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <stdexcept>
 
 namespace porosph {
 
@@ -18,7 +19,7 @@ PpeResult PpeSolver::solve(const Eigen::SparseMatrix<double, Eigen::RowMajor>& A
                            bool symmetric, Eigen::VectorXd& x,
                            const std::vector<std::int64_t>* row_ids) {
   const auto n = A.rows();
-  if (n == 0) return PpeResult{0, 0.0, true};
+  if (n == 0) return PpeResult{0, 0.0, true, {}};
   if (x.size() != n) x = Eigen::VectorXd::Zero(n);
   if (singular) {
     if (weights) {
@@ -27,7 +28,7 @@ PpeResult PpeSolver::solve(const Eigen::SparseMatrix<double, Eigen::RowMajor>& A
       rhs.array() -= rhs.mean();
     }
   }
-  if (!rhs.allFinite()) return PpeResult{0, std::numeric_limits<Real>::quiet_NaN(), false};
+  if (!rhs.allFinite()) return PpeResult{0, std::numeric_limits<Real>::quiet_NaN(), false, {}};
   // A right-hand side at round-off level of the operator (uniform flow in a periodic box) has
   // no meaningful relative tolerance: the pressure does not change, unless the initial guess
   // is no solution at all. A non-singular system then has x = 0 (up to round-off): kept is
@@ -37,7 +38,7 @@ PpeResult PpeSolver::solve(const Eigen::SparseMatrix<double, Eigen::RowMajor>& A
   if (rhs.norm() <= 1e-13 * A.norm() * std::max(1.0, x.lpNorm<Eigen::Infinity>())) {
     if (rhs.squaredNorm() == 0.0 || (!singular && (rhs - A * x).norm() > rhs.norm()))
       x.setZero();
-    return PpeResult{0, 0.0, true};
+    return PpeResult{0, 0.0, true, {}};
   }
   PpeResult res;
   if (kind_ == PpeSolverKind::amg_pcg) {
@@ -46,12 +47,18 @@ PpeResult PpeSolver::solve(const Eigen::SparseMatrix<double, Eigen::RowMajor>& A
     opt.max_iterations = max_it_;
     opt.symmetric = symmetric;
     opt.singular = singular;
-    const AmgResult a =
-        row_ids ? solve_boomeramg(A, rhs, x, opt, *row_ids, amg_) : solve_boomeramg(A, rhs, x, opt);
-    res = PpeResult{a.iterations, a.residual, a.converged};
+    // hypre's errors (a set-up it cannot do) make the solve fail as one that does not converge:
+    // the step then stops as unstable, with the state at failure written.
+    try {
+      const AmgResult a = row_ids ? solve_boomeramg(A, rhs, x, opt, *row_ids, amg_)
+                                  : solve_boomeramg(A, rhs, x, opt);
+      res = PpeResult{a.iterations, a.residual, a.converged, {}};
+    } catch (const std::runtime_error& e) {
+      res = PpeResult{0, std::numeric_limits<Real>::infinity(), false, e.what()};
+    }
   } else {
     const CgResult c = cg_jacobi(A, rhs, x, tol_, max_it_);
-    res = PpeResult{c.iterations, c.residual, c.converged};
+    res = PpeResult{c.iterations, c.residual, c.converged, {}};
   }
   if (singular) x.array() -= x.minCoeff();
   return res;

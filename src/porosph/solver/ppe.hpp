@@ -18,6 +18,7 @@
 
 #include <Eigen/Sparse>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "porosph/core/options.hpp"
@@ -100,6 +101,7 @@ struct PpeResult {
   int iterations = 0;
   Real residual = 0;  ///< relative residual |rhs - A p| / |rhs|
   bool converged = false;
+  std::string failure;  ///< what hypre reported when it gave up (a set-up error), or empty
 };
 
 class PpeSolver {

@@ -88,7 +88,8 @@ std::string ppe_failure_message(const PpeResult& res, const SolverParams& p,
       "pressure Poisson equation did not converge: relative residual {:.3e} after {} "
       "iterations (numerics.ppe.tolerance {:.1e}, numerics.ppe.max_iterations {})",
       res.residual, res.iterations, p.ppe_tolerance, p.ppe_max_iterations);
-  if (!std::isfinite(res.residual)) {
+  if (!res.failure.empty()) msg += "; " + res.failure;
+  if (!std::isfinite(res.residual) && res.failure.empty()) {
     for (std::size_t i = 0; i < ps.size(); ++i) {
       const std::string bad = ps.kind[i] == ParticleKind::fluid ? non_finite_field(ps, i) : "";
       if (!bad.empty())

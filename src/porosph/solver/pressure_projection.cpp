@@ -160,7 +160,8 @@ bool PressureProjection::anchor_closed_components(const ParticleStore& ps,
       stack.pop_back();
       members.push_back(r);
       open = open || touches_surface_[r] != 0;
-      for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(A_, static_cast<Eigen::Index>(r)); it; ++it) {
+      using Row = Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator;
+      for (Row it(A_, static_cast<Eigen::Index>(r)); it; ++it) {
         const auto c = static_cast<std::size_t>(it.col());
         if (component[c] >= 0) continue;
         component[c] = static_cast<std::int32_t>(seed);

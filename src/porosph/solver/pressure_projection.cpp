@@ -139,10 +139,10 @@ bool PressureProjection::anchor_closed_components(const ParticleStore& ps,
   // particle, where another one does: water cut off from the water with the free surface, a
   // blob beside a wall that the density test left unflagged (the wall particles fill its
   // kernel sums) or a sealed pocket. Its rows are a pure Neumann block: singular, with a
-  // right-hand side it need not be consistent with, so PCG stagnates on it (thousands of
-  // iterations) and BoomerAMG's set-up can fail on it. Its highest particle holds a known
-  // pressure, 0, as the top of a drop: the block is then regular and the rest of it carries
-  // the hydrostatic pressure below that particle.
+  // right-hand side it need not be consistent with, on which PCG cannot converge and
+  // BoomerAMG's set-up can fail (the fine Liu dam break stopped so at 1.85 s). Its highest
+  // particle holds a known pressure, 0, as the top of a drop: the block is then regular and
+  // the rest of it carries the hydrostatic pressure below that particle.
   const Real g_norm = norm(in.gravity_split);
   const VecD up = g_norm > 0 ? (-1.0 / g_norm) * in.gravity_split : VecD{};
   const auto rows = static_cast<std::size_t>(A_.rows());

@@ -10,7 +10,7 @@ porosph_module(physics SOURCES physics/viscosity.cpp physics/shifting.cpp physic
                DEPS porosph_operators)
 porosph_module(boundary SOURCES boundary/free_surface.cpp boundary/walls.cpp
                DEPS porosph_operators)
-porosph_module(solver SOURCES solver/ppe.cpp solver/parallel_cg.cpp solver/hypre_amg.cpp solver/amg_cycle.cpp solver/time_step.cpp solver/pressure_projection.cpp solver/projection.cpp
+porosph_module(solver SOURCES solver/ppe.cpp solver/parallel_cg.cpp solver/hypre_amg.cpp solver/amg_cycle.cpp solver/time_step.cpp solver/pressure_projection.cpp solver/step_neighbors.cpp solver/stages.cpp solver/projection.cpp
                DEPS porosph_physics porosph_boundary Eigen3::Eigen)
 # hypre (Debian's libhypre-dev, MPI-based; no pkg-config file): only solver/hypre_amg.cpp sees it.
 set(MPI_CXX_SKIP_MPICXX ON)  # the C API only (no deprecated C++ bindings)

@@ -7,10 +7,22 @@
 
 namespace porosph {
 
-enum class Phase { neighbors, predictor, density, ppe_assembly, ppe_solve, corrector, output, count };
+enum class Phase {
+  neighbors,
+  predictor,
+  density,
+  ppe_assembly,
+  ppe_solve,
+  corrector,
+  shifting,
+  diagnostics,
+  output,
+  count
+};
 
 inline constexpr std::array<std::string_view, static_cast<int>(Phase::count)> kPhaseNames{
-    "neighbors", "predictor", "density", "ppe_assembly", "ppe_solve", "corrector", "output"};
+    "neighbors", "predictor", "density",     "ppe_assembly", "ppe_solve",
+    "corrector", "shifting",  "diagnostics", "output"};
 
 class PhaseTimers {
  public:

@@ -1,11 +1,12 @@
 #include "porosph/solver/ppe.hpp"
 
-#include "porosph/solver/hypre_amg.hpp"
-#include "porosph/solver/parallel_cg.hpp"
-
 #include <algorithm>
 #include <limits>
 #include <stdexcept>
+#include <type_traits>
+
+#include "porosph/solver/hypre_amg.hpp"
+#include "porosph/solver/parallel_cg.hpp"
 
 namespace porosph {
 
@@ -36,8 +37,7 @@ PpeResult PpeSolver::solve(const Eigen::SparseMatrix<double, Eigen::RowMajor>& A
   // from p' = p - p_h with p = 0 at t = 0, a guess of -p_h, where its right-hand side is only
   // round-off, as with the local level of numerics.ppe.split_level).
   if (rhs.norm() <= 1e-13 * A.norm() * std::max(1.0, x.lpNorm<Eigen::Infinity>())) {
-    if (rhs.squaredNorm() == 0.0 || (!singular && (rhs - A * x).norm() > rhs.norm()))
-      x.setZero();
+    if (rhs.squaredNorm() == 0.0 || (!singular && (rhs - A * x).norm() > rhs.norm())) x.setZero();
     return PpeResult{0, 0.0, true, {}};
   }
   PpeResult res;
@@ -127,44 +127,53 @@ void assemble_ppe_system(const PpeAssembly& in, PpeSystem& sys) {
   sys.rhs.resize(n_rows);
   std::vector<std::uint8_t> has_dirichlet(rows, 0);
 
-  visit_kernel(in.kernel, [&](const auto& k) {
-    for_each_particle(rows, [&](std::size_t row) {
-      const std::size_t i = sys.particle_of_row[row];
-      auto* cols = A.innerIndexPtr() + start[row];
-      auto* vals = A.valuePtr() + start[row];
-      int e = 0;
-      Real diag = 0, rhs = 0, div = 0;
-      for_each_neighbor(in.ctx, i, [&](std::size_t j, const VecD& r_ij, Real r, Real s) {
-        const Real F = k.F(r, s);
-        if (in.divergence) div += divergence_pair_walls(ps, i, j, r_ij, F);
-        if (!takes_part(j)) return;
-        const Real c = ppe_laplacian_shao_lo2003_coeff(ps.m[j], ps.rho[i], ps.rho[j], F, r * r,
-                                                       in.eta2);
-        diag -= c;
-        if (unknown[j]) {
-          cols[e] = sys.row_of[j];
-          vals[e] = c;
-          ++e;
-        } else {
-          rhs -= c * ps.p[j];
-          has_dirichlet[row] = 1;
+  // The divergence source (the paper's walls) is chosen here, once, not in the pair loop.
+  auto assemble_rows = [&](auto with_divergence) {
+    constexpr bool kDivergence = decltype(with_divergence)::value;
+    visit_kernel(in.kernel, [&](const auto& k) {
+      for_each_particle(rows, [&](std::size_t row) {
+        const std::size_t i = sys.particle_of_row[row];
+        auto* cols = A.innerIndexPtr() + start[row];
+        auto* vals = A.valuePtr() + start[row];
+        int e = 0;
+        Real diag = 0, rhs = 0, div = 0;
+        for_each_neighbor(in.ctx, i, [&](std::size_t j, const VecD& r_ij, Real r, Real s) {
+          const Real F = k.F(r, s);
+          if constexpr (kDivergence) div += divergence_pair_walls(ps, i, j, r_ij, F);
+          if (!takes_part(j)) return;
+          const Real c =
+              ppe_laplacian_shao_lo2003_coeff(ps.m[j], ps.rho[i], ps.rho[j], F, r * r, in.eta2);
+          diag -= c;
+          if (unknown[j]) {
+            cols[e] = sys.row_of[j];
+            vals[e] = c;
+            ++e;
+          } else {
+            rhs -= c * ps.p[j];
+            has_dirichlet[row] = 1;
+          }
+        });
+        cols[e] = static_cast<int>(row);
+        vals[e] = diag;
+        ++e;
+        sort_row_by_column(cols, vals, e);
+        Real b = in.source[i];
+        if constexpr (kDivergence) {
+          const Real div_u = div / ps.rho[i];
+          const Real w = ps.kind[i] == ParticleKind::wall ? 1.0 : in.divergence->fluid_weight;
+          b += (w == 1.0 ? div_u : w * div_u) / in.divergence->dt;
         }
+        sys.rhs[static_cast<Eigen::Index>(row)] = rhs - b;
       });
-      cols[e] = static_cast<int>(row);
-      vals[e] = diag;
-      ++e;
-      sort_row_by_column(cols, vals, e);
-      Real b = in.source[i];
-      if (in.divergence) {
-        const Real div_u = div / ps.rho[i];
-        const Real w = ps.kind[i] == ParticleKind::wall ? 1.0 : in.divergence->fluid_weight;
-        b += (w == 1.0 ? div_u : w * div_u) / in.divergence->dt;
-      }
-      sys.rhs[static_cast<Eigen::Index>(row)] = rhs - b;
     });
-  });
-  sys.singular =
-      rows > 0 && std::none_of(has_dirichlet.begin(), has_dirichlet.end(), [](auto v) { return v; });
+  };
+  if (in.divergence != nullptr) {
+    assemble_rows(std::true_type{});
+  } else {
+    assemble_rows(std::false_type{});
+  }
+  sys.singular = rows > 0 &&
+                 std::none_of(has_dirichlet.begin(), has_dirichlet.end(), [](auto v) { return v; });
 }
 
 }  // namespace porosph

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 
 namespace porosph {
@@ -211,6 +212,11 @@ void PressureProjection::build_system(const ParticleStore& ps, const ProjectionI
   touches_surface_.assign(rows, 0);
   std::vector<std::uint8_t>& touches_surface = touches_surface_;
   const std::vector<Real>& s = in.drag_scale;
+  // The compression band beside a zone (see below), chosen once: none (infinite) with h
+  // scaling against the point reference.
+  const Real zone_band = in.kernel_reference       ? kKernelZoneCompressionBand
+                         : in.ctx.scale != nullptr ? std::numeric_limits<Real>::infinity()
+                                                   : kZoneCompressionBand;
 
   visit_kernel(in.kernel, [&](const auto& k) {
     for_each_particle(rows, [&](std::size_t row) {
@@ -284,10 +290,10 @@ void PressureProjection::build_system(const ParticleStore& ps, const ProjectionI
         } else if (eps < -kExpansionBand && !touches_surface[row]) {
           err = eps + kExpansionBand;
         }
-      } else if (in.ctx.scale == nullptr || in.kernel_reference) {
+      } else {
         const Real eps = ps.rho[i] / (ps.n_ref[i] * in.rho0) - 1.0;
-        const Real band = in.kernel_reference ? kKernelZoneCompressionBand : kZoneCompressionBand;
-        if (eps > band) err = (kZoneDensityRelaxation / kDensityRelaxation) * (eps - band);
+        if (eps > zone_band)
+          err = (kZoneDensityRelaxation / kDensityRelaxation) * (eps - zone_band);
       }
       if (err != 0.0) b -= kDensityRelaxation * ps.n[i] * in.rho0 * err / (in.dt * in.dt);
       // -V_i L_k p = -V_i b.

@@ -199,14 +199,21 @@ TEST_F(Checkpoints, FingerprintTellsTheSlipOfEachWall) {
   EXPECT_EQ(case_fingerprint(a), case_fingerprint(c));
 }
 
-/// N steps straight equal N/2 + checkpoint file + restore + N/2, bit for bit.
+/// N steps straight equal N/2 + checkpoint file + restore + N/2, bit for bit. N/2 is the step
+/// where the straight run renews the state it keeps for speed by itself (the AMG hierarchy, the
+/// store's order; ProjectionSolver::kStepsPerRenewal), where the runner lets an interrupted run
+/// stop (its other checkpoints, at output and checkpoint times, renew it in both runs).
 void expect_restart_bitwise(const CaseSpec& spec, const std::string& name) {
-  constexpr int kSteps = 12;
+  constexpr int kSteps = 2 * ProjectionSolver::kStepsPerRenewal;
   Simulation straight(spec);
   for (int s = 0; s < kSteps; ++s) straight.step(1.0);
 
   Simulation first(spec);
-  for (int s = 0; s < kSteps / 2; ++s) first.step(1.0);
+  for (int s = 0; s < kSteps / 2; ++s) {
+    EXPECT_EQ(first.solver().starts_afresh(), s == 0) << "step " << s;
+    first.step(1.0);
+  }
+  ASSERT_TRUE(first.solver().starts_afresh());
   Checkpoint c;
   c.time = first.time();
   c.steps = first.steps();

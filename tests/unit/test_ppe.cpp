@@ -257,11 +257,12 @@ std::vector<std::int64_t> ids_of_rows(const Lattice& L, const PpeSystem& sys) {
   return ids;
 }
 
-/// The row-id solve (AmgHierarchy: our PCG and V-cycle over a fresh BoomerAMG hierarchy of the
-/// filtered matrix) on a system whose particles have moved, been re-sorted (rows in another
-/// order) and partly become Dirichlet particles: each solve sets up its own hierarchy, meets
-/// the tolerance on the true residual, and agrees with hypre's own solve to within what the
-/// tolerance allows.
+/// The row-id solve (AmgHierarchy: our PCG and V-cycle over the BoomerAMG hierarchy of the
+/// filtered matrix, kept while it serves) on a system whose particles have moved, been
+/// re-sorted (rows in another order) and partly become Dirichlet particles: the first system's
+/// hierarchy, its rows matched by particle id, serves the second, which meets the tolerance on
+/// the true residual and agrees with hypre's own solve to within what the tolerance allows;
+/// after reset_hierarchy() the next solve sets up afresh.
 TEST(PpeAmg, RowIdSolveOfAMovedReorderedSystemAgreesWithHypre) {
   const Real dx = 0.02, h = 1.3 * dx, rho0 = 1000.0, tol = 1e-8;
   auto p_exact = [](const VecD& x) { return 1000.0 * (1.0 + x[0] * x[0] + 0.5 * x[1]); };
@@ -292,7 +293,7 @@ TEST(PpeAmg, RowIdSolveOfAMovedReorderedSystemAgreesWithHypre) {
   Eigen::VectorXd x1 = Eigen::VectorXd::Zero(s1.A.rows());
   const Eigen::VectorXd b1 = s1.rhs;
   ASSERT_TRUE(solver.solve(s1, x1, &ids1).converged);
-  EXPECT_EQ(solver.amg_setups(), 2) << "every solve sets up its own hierarchy";
+  EXPECT_EQ(solver.amg_setups(), 1) << "the first system's hierarchy serves the moved one";
   EXPECT_EQ(solver.amg_solves(), 2);
   EXPECT_LE((b1 - s1.A * x1).norm(), 1.01 * tol * b1.norm());
 
@@ -301,6 +302,12 @@ TEST(PpeAmg, RowIdSolveOfAMovedReorderedSystemAgreesWithHypre) {
   s1_copy.rhs = b1;
   ASSERT_TRUE(PpeSolver(PpeSolverKind::amg_pcg, tol, 5000).solve(s1_copy, x_hypre).converged);
   EXPECT_LE((s1.A * (x1 - x_hypre)).norm(), 2.02 * tol * b1.norm());
+
+  solver.reset_hierarchy();
+  PpeSystem s2 = shao_lo_system(L, h, 3.0);
+  Eigen::VectorXd x2 = Eigen::VectorXd::Zero(s2.A.rows());
+  ASSERT_TRUE(solver.solve(s2, x2, &ids1).converged);
+  EXPECT_EQ(solver.amg_setups(), 2) << "a reset hierarchy is set up afresh";
 }
 
 // The row-id solve's cycle is ours (solver/amg_cycle), with its finest level split between the

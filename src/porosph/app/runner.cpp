@@ -558,7 +558,10 @@ RunResult run_case(const CaseSpec& spec_in, const RunOptions& opt) {
   };
   try {
     while (sim.time() < t_end - eps) {
-      if (g_stop_signal != 0) {
+      // A signal stops the run where the next step starts afresh (within
+      // ProjectionSolver::kStepsPerRenewal steps), so that the run resumed from the checkpoint
+      // written there repeats the straight one bit for bit.
+      if (g_stop_signal != 0 && sim.solver().starts_afresh()) {
         result.interrupted = true;
         status = "interrupted";
         break;

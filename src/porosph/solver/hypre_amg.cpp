@@ -332,7 +332,11 @@ AmgHierarchy::AmgHierarchy() = default;
 AmgHierarchy::~AmgHierarchy() = default;
 AmgHierarchy::AmgHierarchy(AmgHierarchy&&) noexcept = default;
 AmgHierarchy& AmgHierarchy::operator=(AmgHierarchy&&) noexcept = default;
-void AmgHierarchy::reset() { impl_.reset(); }
+void AmgHierarchy::reset() {
+  impl_.reset();
+  fresh_iterations_ = 0;
+  renew_due_ = false;
+}
 
 namespace {
 
@@ -628,19 +632,18 @@ AmgResult solve_boomeramg(const RowMatrix& A_in, const Eigen::VectorXd& b, Eigen
   const double bn = b.norm();
   const Eigen::VectorXd x0 = x;
   const auto t0 = std::chrono::steady_clock::now();
-  // A fresh hierarchy every solve: a step then depends on its particles alone, so that a run
-  // resumed from any checkpoint repeats the straight one bit for bit (docs/decisions/0014).
+  // The hierarchy is kept over solves while it serves (its rows matched by particle id) and
+  // set up afresh when there is none (the first solve, after reset()), or when the last solve
+  // on it needed more than twice the iterations of its fresh one plus two. Every rule reads
+  // only the solves since the last reset(), which the solver calls on a fixed schedule of steps
+  // (ProjectionSolver), so that a run resumed from a checkpoint at such a step repeats the
+  // straight one bit for bit (docs/decisions/0012-ppe-linear-solver.md).
   auto& h = hier.impl_;
-  h.reset();  // the old hierarchy goes before the new one is built (peak memory)
-  h = set_up(A, row_ids, hier.policy_);
-  ++hier.setups_;
-  res.fresh_hierarchy = true;
-  {
+  auto run_pcg = [&](int budget) {
     const MatchedPreconditioner M(*h, A, row_ids);
     res.setup_seconds += seconds_since(t0);
     const auto t1 = std::chrono::steady_clock::now();
     int its = 0;
-    const int budget = std::min(opt.max_iterations, kRowIdPassBudget);
     // The true residual decides; a recursive one just below the tolerance is continued.
     for (int attempt = 0; attempt < 4 && its < budget; ++attempt) {
       const PcgOutcome o = pcg(A, b, x, opt.tolerance, budget - its, M);
@@ -651,9 +654,27 @@ AmgResult solve_boomeramg(const RowMatrix& A_in, const Eigen::VectorXd& b, Eigen
     }
     res.iterations += its;
     res.solve_seconds += seconds_since(t1);
+    return its;
+  };
+  auto renew = [&]() {
+    h.reset();  // the old hierarchy goes before the new one is built (peak memory)
+    h = set_up(A, row_ids, hier.policy_);
+    ++hier.setups_;
+  };
+  const int fresh_budget = std::min(opt.max_iterations, kRowIdPassBudget);
+  if (h && !hier.renew_due_) {
+    res.fresh_hierarchy = false;
+    const int its = run_pcg(std::min(fresh_budget, std::max(50, 4 * hier.fresh_iterations_)));
+    hier.renew_due_ = its > 2 * hier.fresh_iterations_ + 2;
+    if (res.converged) return res;
+    x = x0;  // the kept hierarchy did not serve: a fresh one from the initial guess
   }
-  h.reset();
+  renew();
+  res.fresh_hierarchy = true;
+  hier.fresh_iterations_ = run_pcg(fresh_budget);
+  hier.renew_due_ = false;
   if (res.converged) return res;
+  h.reset();
   x = x0;
   // It did not serve: the fresh solve of hypre's PCG, with its GMRES fallback for the slightly
   // non-symmetric Shao & Lo operator, from the initial guess, with the whole budget.

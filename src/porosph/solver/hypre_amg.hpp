@@ -38,11 +38,14 @@ struct AmgOptions {
 AmgResult solve_boomeramg(const Eigen::SparseMatrix<double, Eigen::RowMajor>& A,
                           const Eigen::VectorXd& b, Eigen::VectorXd& x, const AmgOptions& opt);
 
-/// The BoomerAMG hierarchy of the row-id solve below, built afresh for every solve from the
-/// filtered matrix (AmgPolicy), preconditioning our PCG with our threaded V-cycle (amg_cycle.hpp).
-/// The rows are named by particle id (MatchedPreconditioner in hypre_amg.cpp). A hierarchy kept
-/// over steps was cheaper but broke the bitwise resume after an interrupt and is gone
-/// (docs/decisions/0014-one-scheme.md).
+/// The BoomerAMG hierarchy of the row-id solve below, built from the filtered matrix
+/// (AmgPolicy), preconditioning our PCG with our threaded V-cycle (amg_cycle.hpp). The rows are
+/// named by particle id (MatchedPreconditioner in hypre_amg.cpp), so that the hierarchy of one
+/// step preconditions the next steps' matrices while it serves: it is set up afresh when there
+/// is none (first solve, reset()) or when the last solve on it took more than twice the
+/// iterations of its fresh one plus two, and a kept one that fails is replaced by a fresh one
+/// at once. The rules read the solves since the last reset() only: the owner resets it on a
+/// schedule a resumed run repeats (ProjectionSolver, docs/decisions/0012).
 /// How the hierarchy is built (docs/decisions/0012-ppe-linear-solver.md): the light cycle (one
 /// forward Gauss-Seidel sweep down, one backward up; hypre_amg.cpp, configure_amg) on the matrix
 /// with its weak entries below `filter` lumped onto the diagonal.
@@ -60,7 +63,7 @@ class AmgHierarchy {
   AmgHierarchy(const AmgHierarchy&) = delete;
   AmgHierarchy& operator=(const AmgHierarchy&) = delete;
 
-  /// Drops the hierarchy (none is kept between solves; kept for the callers' checkpoints).
+  /// Drops the hierarchy: the next solve sets one up afresh.
   void reset();
   [[nodiscard]] const AmgPolicy& policy() const { return policy_; }
   /// Solves so far that set up a hierarchy, and solves in all (for the run summary).
@@ -75,6 +78,8 @@ class AmgHierarchy {
                                    const std::vector<std::int64_t>&, AmgHierarchy&);
   std::unique_ptr<Impl> impl_;
   AmgPolicy policy_;
+  int fresh_iterations_ = 0;  ///< PCG iterations of the solve that set up the hierarchy
+  bool renew_due_ = false;    ///< the last solve on the kept hierarchy took too many
   long setups_ = 0;
   long solves_ = 0;
 };

@@ -110,9 +110,9 @@ class PpeSolver {
       : kind_(kind), tol_(tolerance), max_it_(max_iterations) {}
 
   /// Solves sys in place of x (x: warm start in, solution out, one entry per row).
-  /// row_ids: the particle id of each row; with amg_pcg the solve then runs our PCG over a fresh
-  /// hierarchy of the filtered matrix (AmgHierarchy); without them hypre's own PCG runs with a
-  /// fresh hierarchy of A.
+  /// row_ids: the particle id of each row; with amg_pcg the solve then runs our PCG over the
+  /// hierarchy of the filtered matrix kept while it serves (AmgHierarchy); without them hypre's
+  /// own PCG runs with a fresh hierarchy of A.
   PpeResult solve(PpeSystem& sys, Eigen::VectorXd& x,
                   const std::vector<std::int64_t>* row_ids = nullptr);
 
@@ -123,7 +123,7 @@ class PpeSolver {
                   bool singular, const Eigen::VectorXd* weights, bool symmetric,
                   Eigen::VectorXd& x, const std::vector<std::int64_t>* row_ids = nullptr);
 
-  /// Drops the AMG hierarchy (none is kept between solves; the checkpoint and restart call it).
+  /// Drops the AMG hierarchy: the next solve sets one up afresh (ProjectionSolver's schedule).
   void reset_hierarchy() { amg_.reset(); }
   /// AMG set-ups and solves so far (amg_pcg; both 0 otherwise).
   [[nodiscard]] long amg_setups() const { return amg_.setups(); }
@@ -133,7 +133,7 @@ class PpeSolver {
   PpeSolverKind kind_;
   Real tol_;
   int max_it_;
-  AmgHierarchy amg_;  ///< the hierarchy of the solve in progress (amg_pcg with row ids)
+  AmgHierarchy amg_;  ///< the hierarchy kept over solves (amg_pcg with row ids)
 };
 
 }  // namespace porosph

@@ -87,6 +87,7 @@ Real ProjectionSolver::next_dt(const ParticleStore& ps) const {
 void ProjectionSolver::reset_solver_state() {
   for (auto& stage : stages_) stage->reset();
   neighbors_.reset();
+  steps_since_reset_ = 0;
 }
 
 Real ProjectionSolver::begin_step(ParticleStore& ps, Real dt_cap) {
@@ -103,11 +104,13 @@ Real ProjectionSolver::begin_step(ParticleStore& ps, Real dt_cap) {
 
 StepStats ProjectionSolver::step(ParticleStore& ps, Real dt_cap, Real time) {
   try {
+    if (steps_since_reset_ >= kStepsPerRenewal) reset_solver_state();
     StepStats st;
     st.dt = begin_step(ps, dt_cap);
     StepData d{ps, neighbors_, timers_, st.dt, time, body_force(), st};
     for (const auto& stage : stages_) stage->run(d);
     neighbors_.suspend_pairs(ps);
+    ++steps_since_reset_;
     return st;
   } catch (...) {
     neighbors_.drop_pairs();  // a step that failed midway leaves no list live for whoever goes on

@@ -59,9 +59,19 @@ class ProjectionSolver {
   }
 
   /// What the stages keep over steps for speed only is dropped (the AMG hierarchy, the pair
-  /// list) and the next step re-sorts the store: it starts afresh. Called at checkpoints and on
-  /// restore, so that a resumed run repeats the uninterrupted one bit for bit.
+  /// list) and the next step re-sorts the store: it starts afresh. Called at checkpoints, output
+  /// times and on restore, and by step() itself every kStepsPerRenewal steps, so that a run
+  /// resumed from a checkpoint written at any of these repeats the uninterrupted one bit for
+  /// bit.
   void reset_solver_state();
+  /// The next step starts afresh (reset_solver_state), in the straight run as in one resumed
+  /// here: where an interrupted run may stop and checkpoint (app/runner.cpp).
+  [[nodiscard]] bool starts_afresh() const {
+    return steps_since_reset_ == 0 || steps_since_reset_ >= kStepsPerRenewal;
+  }
+  /// Steps after which step() renews the state kept for speed: the AMG hierarchy serves at most
+  /// this many solves, and an interrupt waits at most this many steps for a point to stop at.
+  static constexpr int kStepsPerRenewal = 20;
 
   /// Neighbour list at the current positions (rebuilt; no reordering). For diagnostics, probes.
   void refresh_neighbors(const ParticleStore& ps) { neighbors_.refresh(ps); }
@@ -89,6 +99,7 @@ class ProjectionSolver {
   AdvancePositions* advance_ = nullptr;
   DischargeDriveStage* drive_ = nullptr;  ///< null without a damping zone
   DischargeDrive no_drive_;
+  int steps_since_reset_ = 0;  ///< steps since reset_solver_state()
 };
 
 }  // namespace porosph

@@ -299,6 +299,46 @@ void PressureProjection::build_system(const ParticleStore& ps, const ProjectionI
                                        [](std::uint8_t v) { return v != 0; });
 }
 
+template <class K>
+VecD PressureProjection::self_coupling_term(const K& k, const ParticleStore& ps,
+                                            const ProjectionInput& in, std::size_t i,
+                                            const VecD& grad_i, const SymMat2& B,
+                                            bool renormalised) const {
+  // a = sum_j V_j grad_i W_ij over the fluid neighbours, the part of D(n v) that particle i's
+  // own velocity carries (-n_i v_i . a), and w its wet walls' part (+n_i v_i . w, the mirror's
+  // normal acceleration); p_bar, the fluid neighbours' pressures carried to r_i along grad_i.
+  VecD a{}, w{};
+  Real p_bar = 0, weight = 0;
+  for_each_neighbor(in.ctx, i, [&](std::size_t j, const VecD& r_ij, Real r, Real sc) {
+    const Real V_j = volume_of(ps, j);
+    const Real F = k.F(r, sc);
+    if (ps.kind[j] == ParticleKind::wall) {
+      if (wet_[j]) w += (2.0 * V_j * F * dot(-1.0 * r_ij, ps.normal[j])) * ps.normal[j];
+      return;
+    }
+    a += (V_j * F) * r_ij;
+    const Real W = V_j * k.W(r, sc);
+    p_bar += W * (ps.p[j] + dot(grad_i, r_ij));
+    weight += W;
+  });
+  if (weight == 0) return VecD{};
+  p_bar /= weight;
+  // The difference gradient couples p_i to particle i with -B^-1 a, the source couples v_i to
+  // p_i with -a + w: the same sign wherever a is not balanced by the walls. The corrected
+  // pressure gradient then pushes particle i along its own divergence's direction: the
+  // correction adds to the velocity it should remove, by about a . B^-1 a / |L_ii| a step.
+  // Where the kernel sum is lopsided inside the water (a zone's face, the interface packing's
+  // uneven rows) an odd-even mode of the face rows, invisible to the difference divergence of a
+  // symmetric lattice, then grew from round-off by 4-5 % a step (the verification flume's still
+  // block at dx = 0.01 m: e-fold every 24 steps, at dt and at dt / 2, up to 0.36 m/s at 1 s).
+  // The part of p_i off its neighbours' linear fit, p_i - p_bar, is given the coupling that the
+  // adjoint of the source has, -(-a + w), instead (the sum form's self term): for that part
+  // the correction is the negative adjoint of the divergence, and removes such a mode. A
+  // linear field has p_i = p_bar: still water keeps its exact balance.
+  const VecD difference_self = renormalised ? B.solve(a) : a;
+  return (ps.p[i] - p_bar) * (a + difference_self - w);
+}
+
 void PressureProjection::correct(ParticleStore& ps, const ProjectionInput& in) const {
   const std::vector<Real>& s = in.drag_scale;
   std::vector<VecD> grad(ps.size());
@@ -335,8 +375,9 @@ void PressureProjection::correct(ParticleStore& ps, const ProjectionInput& in) c
       // the threshold on size stays below the least porosity the loader admits with h_scaling.
       const Real half_trace = 0.5 * (B.xx + B.yy);
       const Real spread = std::sqrt(std::max(0.0, half_trace * half_trace - B.det()));
-      if (half_trace - spread > 0.1) g = B.solve(g);
-      grad[i] = g;
+      const bool renormalised = half_trace - spread > 0.1;
+      if (renormalised) g = B.solve(g);
+      grad[i] = row_of_[i] >= 0 ? g + self_coupling_term(k, ps, in, i, g, B, renormalised) : g;
     });
   });
   for_each_particle(ps.size(), [&](std::size_t i) {

@@ -102,6 +102,13 @@ class PressureProjection {
   /// any.
   bool anchor_closed_components(const ParticleStore& ps, const ProjectionInput& in);
   void correct(ParticleStore& ps, const ProjectionInput& in) const;
+  /// The term of the corrector's gradient at unknown i that gives the part of p_i off its
+  /// neighbours' linear fit the self coupling of the source's adjoint (module comment).
+  template <class K>
+  [[nodiscard]] VecD self_coupling_term(const K& k, const ParticleStore& ps,
+                                        const ProjectionInput& in, std::size_t i,
+                                        const VecD& grad_i, const SymMat2& B,
+                                        bool renormalised) const;
 
   PpeSolver solver_;
   std::vector<std::int32_t> row_of_;       ///< slot -> unknown (-1: not an unknown)

@@ -209,22 +209,8 @@ INSTANTIATE_TEST_SUITE_P(
                                 0.005}),
     [](const auto& param_info) { return std::string(param_info.param.name); });
 
-// The standing wave of cases/standing_wave.yaml: a periodic channel 1 m long, water d = 0.25 m
-// deep, started flat with the velocity of the linear standing wave of amplitude a = 0.01 m at
-// the instant its surface is flat, u = A sin(kx) cosh(ky), v = -A cos(kx) sinh(ky),
-// A = a omega / sinh(kd) (Lamb 1932, §228): omega^2 = g k tanh(k d), T = 0.8357 s. The mode
-// M(t) = <u sin(kx)> starts at its extreme and crosses zero every half period. Ten periods.
-// cases/chan2007_n0349.yaml with its current off: the verification flume's block (0.15 m x
-// 0.075 m, n = 0.349) in a still periodic channel 6 m long; its faces lie on rows of the dx
-// lattice. The zone's lattice meets the region's there
-// (app/geometry.hpp, zone_lattice_box) and the gradient is renormalised beside its foot, so the
-// first steps keep the water at rest to the solver's tolerance. Laid to the face itself, the
-// block left a gap of 1.7 spacings under the water, and the first step set it moving at
-// 0.034 m/s; with the renormalisation dropped for a ratio of B's eigenvalues under 1/4, at
-// 0.034 m/s beside the block's foot. Only the start is held here (0.05 s): over longer times an odd-even mode of the
-// rows beside the block's side faces grows (docs/decisions/0010, open).
-TEST_F(ProductionScheme, BlockWithFacesOnTheLatticeStartsAtRest) {
-  const std::string yaml = R"(
+// The still channel of cases/chan2007_n0349.yaml (its current off), the two tests below.
+const std::string kBlockOnLattice = R"(
 name: block_on_lattice
 domain: {min: [0, -0.03], max: [6.0, 0.4], periodic: [true, false]}
 physics:
@@ -241,9 +227,23 @@ porous:
   - box: {min: [2.915, -0.03], max: [3.065, 0.075]}
     porosity: 0.349
     d50: 0.01
-time: {end: 0.05}
 )";
-  Simulation sim(test::case_from_yaml(yaml));
+
+// The standing wave of cases/standing_wave.yaml: a periodic channel 1 m long, water d = 0.25 m
+// deep, started flat with the velocity of the linear standing wave of amplitude a = 0.01 m at
+// the instant its surface is flat, u = A sin(kx) cosh(ky), v = -A cos(kx) sinh(ky),
+// A = a omega / sinh(kd) (Lamb 1932, §228): omega^2 = g k tanh(k d), T = 0.8357 s. The mode
+// M(t) = <u sin(kx)> starts at its extreme and crosses zero every half period. Ten periods.
+// cases/chan2007_n0349.yaml with its current off: the verification flume's block (0.15 m x
+// 0.075 m, n = 0.349) in a still periodic channel 6 m long; its faces lie on rows of the dx
+// lattice. The zone's lattice meets the region's there
+// (app/geometry.hpp, zone_lattice_box) and the gradient is renormalised beside its foot, so the
+// first steps keep the water at rest to the solver's tolerance. Laid to the face itself, the
+// block left a gap of 1.7 spacings under the water, and the first step set it moving at
+// 0.034 m/s; with the renormalisation dropped for a ratio of B's eigenvalues under 1/4, at
+// 0.034 m/s beside the block's foot. The start (0.05 s) here; the next test holds 1.2 s.
+TEST_F(ProductionScheme, BlockWithFacesOnTheLatticeStartsAtRest) {
+  Simulation sim(test::case_from_yaml(kBlockOnLattice));
   Real max_speed = 0;
   int steps = 0;
   test::run_until(sim, 0.05, [&](const Simulation&, const StepStats& st) {
@@ -253,6 +253,20 @@ time: {end: 0.05}
   fmt::print("block on the lattice: {} steps, max speed {:.3e} m/s\n", steps, max_speed);
   EXPECT_GE(steps, 10);
   EXPECT_LT(max_speed, 1e-5);
+}
+
+// The same block over 1.2 s: an odd-even mode of the rows beside its side faces grew from
+// round-off by e every 24 steps (at dt and at dt / 2) and reached 0.19 m/s at 1 s, while the
+// corrector's gradient coupled a particle's own pressure to it with the sign of the source's
+// self term (PressureProjection::self_coupling_term).
+TEST_F(ProductionScheme, BlockWithFacesOnTheLatticeStaysAtRest) {
+  Simulation sim(test::case_from_yaml(kBlockOnLattice));
+  Real max_speed = 0;
+  test::run_until(sim, 1.2, [&](const Simulation&, const StepStats& st) {
+    max_speed = std::max(max_speed, st.max_speed);
+  });
+  fmt::print("block on the lattice, 1.2 s: max speed {:.3e} m/s\n", max_speed);
+  EXPECT_LT(max_speed, 1e-4);
 }
 
 // An inviscid current of 1 m/s over the no-slip bed of the 60 m flume's channel (2.4 m deep,

@@ -37,8 +37,18 @@
 // solves it in about ten iterations.
 //
 // The corrector's gradient is the renormalised difference gradient (Bonet & Lok 1999) over
-// fluid and wall neighbours with the walls' p_w above:
-//   G p_i = B_i^-1 sum_j V_j (p_j - p_i) grad_i W_ij,   B_i = -sum_j V_j F_ij r_ij (x) r_ij.
+// fluid and wall neighbours with the walls' p_w above, and at an unknown a term in the part of
+// p_i off its fluid neighbours' linear fit p_bar_i (zero for a linear field):
+//   G p_i = B_i^-1 sum_j V_j (p_j - p_i) grad_i W_ij + (p_i - p_bar_i) (a_i + B_i^-1 a_i - w_i),
+//   B_i = -sum_j V_j F_ij r_ij (x) r_ij,   a_i = sum_j V_j grad_i W_ij (fluid j),
+//   w_i = sum_w 2 V_w F_iw ((r_w - r_i) . n_w) n_w (wet walls),
+//   p_bar_i = sum_j V_j W_ij (p_j + G_0 p_i . r_ij) / sum_j V_j W_ij (fluid j, G_0 the first term).
+// Particle i's own velocity enters the source as n_i v_i . (w_i - a_i); the difference gradient
+// alone couples p_i back with -B^-1 a_i, the same sign, and the correction then feeds the
+// divergence it should remove wherever a_i is not small inside the water (a porous zone's faces:
+// an odd-even mode of the face rows grew from round-off by 4-5 % a step). The last term gives
+// the off-linear part of p_i the coupling of the source's adjoint, a_i - w_i, instead
+// (PressureProjection::self_coupling_term).
 
 #include <Eigen/Core>
 #include <Eigen/Sparse>

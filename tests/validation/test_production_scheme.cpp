@@ -227,6 +227,7 @@ porous:
   - box: {min: [2.915, -0.03], max: [3.065, 0.075]}
     porosity: 0.349
     d50: 0.01
+time: {end: 1.2}
 )";
 
 // The standing wave of cases/standing_wave.yaml: a periodic channel 1 m long, water d = 0.25 m

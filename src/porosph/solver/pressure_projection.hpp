@@ -48,7 +48,8 @@
 // divergence it should remove wherever a_i is not small inside the water (a porous zone's faces:
 // an odd-even mode of the face rows grew from round-off by 4-5 % a step). The last term gives
 // the off-linear part of p_i the coupling of the source's adjoint, a_i - w_i, instead
-// (PressureProjection::self_coupling_term).
+// (PressureProjection::self_coupling_term); not at an unknown beside the free surface away from
+// a zone, where a_i is the kernel's truncation (PressureProjection::correct).
 
 #include <Eigen/Core>
 #include <Eigen/Sparse>

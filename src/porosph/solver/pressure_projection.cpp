@@ -386,9 +386,9 @@ void PressureProjection::correct(ParticleStore& ps, const ProjectionInput& in) c
       // Not beside the free surface (an unknown with a surface neighbour) away from a zone:
       // there a is the kernel's truncation and p_i - p_bar the curvature of the moving water's
       // pressure, and the term pushed the surface rows (the 60 m flume's jet behind its block
-      // lost about a quarter of its surface flags and threw water out of the domain at 57.6 s). Beside
-      // a zone it stays on at the surface too (the Liu dam break's water keeps its volume
-      // within 0.2 % with it there, not without).
+      // lost about a quarter of its surface flags and threw water out of the domain at
+      // 57.6 s). Beside a zone it stays on at the surface too (the Liu dam break's water keeps
+      // its volume within 0.2 % with it there, not without).
       const std::int32_t row = row_of_[i];
       const bool coupled = row >= 0 && (touches_surface_[static_cast<std::size_t>(row)] == 0 ||
                                         near_zone_[i] != 0);

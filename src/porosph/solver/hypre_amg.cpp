@@ -631,7 +631,6 @@ AmgResult solve_boomeramg(const RowMatrix& A_in, const Eigen::VectorXd& b, Eigen
   AmgResult res;
   const double bn = b.norm();
   const Eigen::VectorXd x0 = x;
-  const auto t0 = std::chrono::steady_clock::now();
   // The hierarchy is kept over solves while it serves (its rows matched by particle id) and
   // set up afresh when there is none (the first solve, after reset()), or when the last solve
   // on it needed more than twice the iterations of its fresh one plus two. Every rule reads
@@ -640,8 +639,9 @@ AmgResult solve_boomeramg(const RowMatrix& A_in, const Eigen::VectorXd& b, Eigen
   // straight one bit for bit (docs/decisions/0012-ppe-linear-solver.md).
   auto& h = hier.impl_;
   auto run_pcg = [&](int budget) {
+    const auto t_match = std::chrono::steady_clock::now();
     const MatchedPreconditioner M(*h, A, row_ids);
-    res.setup_seconds += seconds_since(t0);
+    res.setup_seconds += seconds_since(t_match);
     const auto t1 = std::chrono::steady_clock::now();
     int its = 0;
     // The true residual decides; a recursive one just below the tolerance is continued.
@@ -657,9 +657,11 @@ AmgResult solve_boomeramg(const RowMatrix& A_in, const Eigen::VectorXd& b, Eigen
     return its;
   };
   auto renew = [&]() {
+    const auto t_setup = std::chrono::steady_clock::now();
     h.reset();  // the old hierarchy goes before the new one is built (peak memory)
     h = set_up(A, row_ids, hier.policy_);
     ++hier.setups_;
+    res.setup_seconds += seconds_since(t_setup);
   };
   const int fresh_budget = std::min(opt.max_iterations, kRowIdPassBudget);
   if (h && !hier.renew_due_) {

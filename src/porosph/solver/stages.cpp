@@ -218,7 +218,7 @@ void DensityAndSurface::run(StepData& d) {
   });
   d.stats.surface_particles =
       porous_ ? mark_free_surface_porous(kernel_, ctx, ps, p_.rho0, p_.free_surface_threshold)
-              : mark_free_surface(ps, p_.rho0, p_.free_surface_threshold);
+              : mark_free_surface(kernel_, ctx, ps, p_.rho0, p_.free_surface_threshold);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -364,11 +364,11 @@ time: {{end: 8.4}}
              period, T, 100 * (period / T - 1), ratio, 1e3 * extremes[0], rho);
   EXPECT_NEAR(period / T, 1.0, 0.01);
   EXPECT_NEAR(rho / kRho0, 1.0, 0.005);
-  // The target: a loss under 1 % a period. The production scheme gains about 1 % a
-  // period at dt = 0.004 s (docs/decisions/0010): the gain is bounded so that it cannot grow
-  // unseen.
+  // The target: a loss under 1 % a period, and no gain beyond 0.5 % (linear theory:
+  // 1, the viscous decay 8e-5 1/s). Measured 1.0010; without the surface rows' consistency
+  // term (decision 0010 item 14) the wave gained 1.6 % a period at this dt.
   EXPECT_GT(ratio, 0.99);
-  EXPECT_LT(ratio, 1.02);
+  EXPECT_LT(ratio, 1.005);
 }
 
 }  // namespace

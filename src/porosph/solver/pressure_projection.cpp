@@ -128,6 +128,12 @@ void PressureProjection::assemble(const ParticleStore& ps, const ProjectionInput
       near_zone_[i] = near ? 1 : 0;
     });
   }
+  // The last step's pressure, for the surface rows' consistency term (build_system): none at
+  // the start of a run, where every pressure is 0 (a checkpoint keeps ps.p, so that a resumed
+  // run repeats the straight one).
+  last_pressure_ = false;
+  for (std::size_t i = 0; i < n && !last_pressure_; ++i)
+    last_pressure_ = ps.kind[i] == ParticleKind::fluid && ps.p[i] != 0.0;
   detached_.assign(n, 0);
   closed_.assign(n, 0);
   build_system(ps, in);
@@ -228,7 +234,7 @@ void PressureProjection::build_system(const ParticleStore& ps, const ProjectionI
       auto* vals = A_.valuePtr() + start[row];
       int e = 0;
       Real diag = 0, b = 0, known = 0;
-      bool near_porous = ps.n[i] < 1.0;
+      bool near_porous = ps.n[i] < 1.0, beside_wall = false;
       for_each_neighbor(in.ctx, i, [&](std::size_t j, const VecD& r_ij, Real r, Real sc) {
         const Real F = k.F(r, sc);
         const Real V_j = volume_of(ps, j);
@@ -236,6 +242,7 @@ void PressureProjection::build_system(const ParticleStore& ps, const ProjectionI
         if (ps.kind[j] == ParticleKind::wall) {
           const Real c = V_j * 2.0 * k_i * F;
           if (wet_[j]) {
+            beside_wall = true;
             // Only the wall's normal-acceleration term is left (the gravity parts of p_w and
             // of L_k phi cancel): c_iw (p_i - p_w) moved to the right-hand side.
             const Real a_n = normal_acceleration(in, rest_[i], s[i], ps.normal[j]);
@@ -261,6 +268,34 @@ void PressureProjection::build_system(const ParticleStore& ps, const ProjectionI
           known += V_i * c * surface_p_[j];
         }
       });
+      // Beside the free surface the kernel's support is cut by the air, and L_k is not exact
+      // for a linear field there: L_k q = 2 k_i a . grad q, a = sum_j V_j grad W_ij over the
+      // fluid neighbours, while the corrector's renormalised gradient and the difference
+      // divergence see none of it. The velocity the projection leaves then keeps a divergence
+      // 2 k_i a . grad q dt / rho0 (q = p - rho0 phi, the moving water's pressure), which the
+      // next step removes: a part of the surface's restoring pressure acts a step late, as in
+      // an explicit step, and the standing wave grew by a part first order in dt (1.7 % a period
+      // at dt = 4 ms). The term is subtracted from L_k at the rows beside the surface, with the
+      // gradient of the last step's q (the matrix stays symmetric): the left divergence is of
+      // the change of q over a step. Still water has grad q = 0 (the renormalised gradient is
+      // exact for p = rho0 (phi - phi_s)) and keeps its balance. Not beside a zone or a wall,
+      // whose rows have sums of their own (the walls' mirror pressures fill the support).
+      if (touches_surface[row] && last_pressure_ && !near_porous && !beside_wall) {
+        VecD a{}, grad_q{};
+        SymMat2 B;
+        for_each_neighbor(in.ctx, i, [&](std::size_t j, const VecD& r_ij, Real r, Real sc) {
+          if (ps.kind[j] != ParticleKind::fluid) return;
+          const Real F = k.F(r, sc);
+          const Real V_j = volume_of(ps, j);
+          a += (V_j * F) * r_ij;
+          grad_q += (V_j * (ps.p[j] - ps.p[i]) * F) * r_ij;
+          add_renormalisation_pair(B, V_j, F, r_ij);
+        });
+        const Real half_trace = 0.5 * (B.xx + B.yy);
+        const Real spread = std::sqrt(std::max(0.0, half_trace * half_trace - B.det()));
+        if (half_trace - spread > 0.1)
+          b += 2.0 * k_i * dot(a, B.solve(grad_q) - in.rho0 * in.gravity_split);
+      }
       cols[e] = static_cast<int>(row);
       vals[e] = diag;
       ++e;

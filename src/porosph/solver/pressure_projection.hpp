@@ -131,6 +131,7 @@ class PressureProjection {
   Eigen::VectorXd volume_;                 ///< V_i per unknown (left null vector when singular)
   bool singular_ = false;
   std::vector<VecD> rest_;                 ///< v*_rest per slot
+  bool last_pressure_ = false;             ///< ps.p holds a step's pressure (not all zero)
   std::vector<Real> surface_p_;            ///< known pressure of a free-surface slot [Pa]
   std::vector<std::uint8_t> near_zone_;    ///< a zone's particle within the slot's support
   std::vector<std::uint8_t> wet_;          ///< wall slot below the water beside it (1) or dry

@@ -28,7 +28,7 @@
 #    four sections unchanged (docs/decisions/0005-damping-zone.md, addendum).
 #  - turbulence: Smagorinsky SPS, Cs = 0.12 (METHOD.md §5): Re = U0 D / nu ~ 29,000.
 #  - scheme: the production scheme (no scheme keys; docs/decisions/0010-production-scheme.md),
-#    its PPE tolerance (1e-6; at 1e-3 the warm-started solve stops at once and leaves the
+#    its PPE tolerance (the default 1e-5; at 1e-3 the warm-started solve stops at once and leaves the
 #    hydrostatic pressure 1e-3 rho g H off, which set still water moving) and Fickian shifting.
 #  - the porous zone reaches 3 layers into the bed so that the bed under the block is no
 #    porous/clear interface (as cases/porous_dambreak_liu1999.yaml).

@@ -27,7 +27,7 @@
 #    ends at ~22 s (docs/decisions/0013-flume-setup.md).
 #  - turbulence: Smagorinsky SPS, Cs = 0.12 (METHOD.md §5): Re = U0 D / nu = 2.4e6.
 #  - scheme: the production scheme (no scheme keys; docs/decisions/0010-production-scheme.md),
-#    its PPE tolerance (1e-6; at 1e-3 the warm-started solve stops at once and leaves the
+#    its PPE tolerance (the default 1e-5; at 1e-3 the warm-started solve stops at once and leaves the
 #    hydrostatic pressure 1e-3 rho g H off, which set still water moving) and Fickian shifting.
 #  - the porous zone reaches 3 wall layers into the bed (no porous/clear interface at the bed).
 #  - dt_max 0.02 s (the CFL limit 0.2 h / 1.3 m/s is 0.02 s at dx = 0.1 m).

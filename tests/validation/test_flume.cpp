@@ -441,9 +441,10 @@ const BlockRun& porous_block_run() {
 }
 
 // NOT MET BY THE PRODUCTION SCHEME, so not run (DISABLED_; issue 28, open): the summation volume
-// moves 0.588 % in 10 s (limit 0.5 %); the centre of mass 0.31 %, the inflow's 1 s means within
-// 1.18 % of U0 (limits 0.5 %, 2 %; with the corrector's self-coupling term, 7a06fff; 0.574 %,
-// 0.18 % and 1.67 % without it). With the compression band beside the zone at 5 % instead of
+// moves 0.626 % in 10 s (limit 0.5 %); the centre of mass 0.28 %, the inflow's 1 s means within
+// 1.30 % of U0 (limits 0.5 %, 2 %; with the scan-region free surface and the surface rows'
+// consistency term, 86d099e; 0.588 %, 0.31 %, 1.18 % before them; 0.574 %, 0.18 % and 1.67 %
+// without the corrector's self-coupling term). With the compression band beside the zone at 5 % instead of
 // 15 % the volume held (0.48 %) but the centre of mass moved 0.70 % and the inflow 2.43 %. The
 // earlier flume scheme (removed, decision 0014) gave 0.28 %, 0.34 % and 1.33 %. Run it with
 // --gtest_also_run_disabled_tests.

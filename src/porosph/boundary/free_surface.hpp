@@ -1,7 +1,8 @@
 #pragma once
 // Free-surface detection by the density threshold of the paper (§3.3.1; Shao & Lo 2003): a fluid
-// particle is on the free surface where rho* < threshold * n rho0, and gets the Dirichlet
-// condition p = 0 in the pressure Poisson equation.
+// particle where rho* < threshold * n rho0 is a candidate, confirmed by the scan region below; a
+// surface particle gets a known pressure in the pressure Poisson equation (0 with the paper's
+// scheme; decision 0010 item 5 with the production scheme).
 //
 // With porous zones the solver also asks the kernel sum of the neighbours' reference volumes,
 //

@@ -57,6 +57,14 @@ constexpr Real kZoneDensityRelaxation = 0.3;
 /// particle loses a step (PressureProjection::correct).
 constexpr Real kSurfaceFilter = 0.03;
 
+/// Whether the gradient is renormalised with B: where B's smaller eigenvalue is above 0.1 (not
+/// for a nearly isolated particle or a line of them, where B^-1 would amplify the noise).
+bool renormalisable(const SymMat2& B) {
+  const Real half_trace = 0.5 * (B.xx + B.yy);
+  const Real spread = std::sqrt(std::max(0.0, half_trace * half_trace - B.det()));
+  return half_trace - spread > 0.1;
+}
+
 }  // namespace
 
 PressureProjection::PressureProjection(PpeSolverKind solver, Real tolerance, int max_iterations)
@@ -291,9 +299,7 @@ void PressureProjection::build_system(const ParticleStore& ps, const ProjectionI
           grad_q += (V_j * (ps.p[j] - ps.p[i]) * F) * r_ij;
           add_renormalisation_pair(B, V_j, F, r_ij);
         });
-        const Real half_trace = 0.5 * (B.xx + B.yy);
-        const Real spread = std::sqrt(std::max(0.0, half_trace * half_trace - B.det()));
-        if (half_trace - spread > 0.1)
+        if (renormalisable(B))
           b += 2.0 * k_i * dot(a, B.solve(grad_q) - in.rho0 * in.gravity_split);
       }
       cols[e] = static_cast<int>(row);
@@ -414,9 +420,7 @@ void PressureProjection::correct(ParticleStore& ps, const ProjectionInput& in) c
       // still water moving at 0.03 m/s in the first step. B is near I in clear water and near
       // n I in a zone's interface band, whose particles carry m = n rho0 dx^2 (the packing), so
       // the threshold on size stays below the least porosity the loader admits with h_scaling.
-      const Real half_trace = 0.5 * (B.xx + B.yy);
-      const Real spread = std::sqrt(std::max(0.0, half_trace * half_trace - B.det()));
-      const bool renormalised = half_trace - spread > 0.1;
+      const bool renormalised = renormalisable(B);
       if (renormalised) g = B.solve(g);
       // Not beside the free surface (an unknown with a surface neighbour) away from a zone:
       // there a is the kernel's truncation and p_i - p_bar the curvature of the moving water's
